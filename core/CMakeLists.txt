@@ -1,0 +1,30 @@
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(OpenMesh REQUIRED)
+find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
+
+set(ADASEG_CORE_SOURCES
+  src/point_cloud.cpp
+  src/colours.cpp
+  src/io/read_point_cloud.cpp
+  src/io/ply.cpp
+  src/io/pcd.cpp
+  src/io/xyz.cpp
+  src/io/mesh.cpp
+  src/io/atomic_file.cpp
+  src/io/decision_graph.cpp
+)
+add_library(adaseg ${ADASEG_CORE_SOURCES})
+add_library(adaseg::adaseg ALIAS adaseg)
+target_include_directories(adaseg
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${NANOFLANN_INCLUDE_DIR})
+target_link_libraries(adaseg PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE OpenMeshCore)
+target_compile_options(adaseg PRIVATE -Wall -Wextra)
+
+if(ADASEG_BUILD_CLI)
+  add_executable(adaseg_cli cli/main.cpp)
+  set_target_properties(adaseg_cli PROPERTIES OUTPUT_NAME adaseg)
+  target_link_libraries(adaseg_cli PRIVATE adaseg)
+  install(TARGETS adaseg_cli RUNTIME DESTINATION bin)
+endif()

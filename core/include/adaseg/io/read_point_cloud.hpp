@@ -1,0 +1,31 @@
+// Reading and writing point clouds. Every reader refuses bad input with an InputError whose
+// message names the file and, where it applies, the line or the point; nothing is written on
+// failure, and writers never leave a half-written file (they write a temporary and rename).
+#pragma once
+
+#include "adaseg/point_cloud.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace adaseg {
+
+// Bad or unreadable input: the message says which file and what is wrong.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Reads by extension (case-insensitive): .ply (ASCII, binary little/big endian; the vertex
+// element; extra vertex properties kept), .pcd (ASCII, binary), .xyz/.txt/.csv (3 or more
+// numeric columns; the extra columns kept as properties), .off/.obj/.stl (through OpenMesh:
+// the mesh's vertices are the points). Non-finite coordinates are kept as read.
+PointCloud read_point_cloud(const std::string& path);
+
+enum class PlyEncoding { BinaryLittleEndian, Ascii };
+
+// Writes positions with cloud.position_type and every property with its own type, atomically.
+void write_ply(const std::string& path, const PointCloud& cloud,
+               PlyEncoding encoding = PlyEncoding::BinaryLittleEndian);
+
+}  // namespace adaseg
