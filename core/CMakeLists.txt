@@ -6,6 +6,19 @@ find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 set(ADASEG_CORE_SOURCES
   src/point_cloud.cpp
   src/colours.cpp
+  src/progress.cpp
+  src/neighbours.cpp
+  src/scale.cpp
+  src/moments.cpp
+  src/density.cpp
+  src/diversity.cpp
+  src/normals.cpp
+  src/curvature.cpp
+  src/connectivity.cpp
+  src/region_growing.cpp
+  src/segment.cpp
+  src/metrics.cpp
+  src/synthetic.cpp
   src/io/read_point_cloud.cpp
   src/io/ply.cpp
   src/io/pcd.cpp
@@ -14,12 +27,21 @@ set(ADASEG_CORE_SOURCES
   src/io/atomic_file.cpp
   src/io/decision_graph.cpp
 )
+if(ADASEG_WITH_CERES)
+  find_package(Ceres 2.0 REQUIRED)
+  list(APPEND ADASEG_CORE_SOURCES src/normals_ceres.cpp)
+else()
+  list(APPEND ADASEG_CORE_SOURCES src/normals_no_ceres.cpp)
+endif()
 add_library(adaseg ${ADASEG_CORE_SOURCES})
 add_library(adaseg::adaseg ALIAS adaseg)
 target_include_directories(adaseg
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${NANOFLANN_INCLUDE_DIR})
 target_link_libraries(adaseg PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE OpenMeshCore)
+if(ADASEG_WITH_CERES)
+  target_link_libraries(adaseg PRIVATE Ceres::ceres)
+endif()
 target_compile_options(adaseg PRIVATE -Wall -Wextra)
 
 if(ADASEG_BUILD_CLI)

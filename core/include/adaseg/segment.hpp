@@ -1,0 +1,94 @@
+// The whole method (Algorithms 1 and 2): adaseg::segment(points, params, progress).
+//
+// Everything but the last stage is independent of sigma, so it is split in two: analyse()
+// runs Eqs. 1-12 once, grow() runs Algorithm 2 for one sigma. segment() is both.
+#pragma once
+
+#include "adaseg/curvature.hpp"
+#include "adaseg/connectivity.hpp"
+#include "adaseg/neighbours.hpp"
+#include "adaseg/normals.hpp"
+#include "adaseg/point_cloud.hpp"
+#include "adaseg/progress.hpp"
+#include "adaseg/region_growing.hpp"
+#include "adaseg/scale.hpp"
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace adaseg {
+
+enum class NoiseRelocation { Off, On };
+
+// Every field has a documented, measured default (docs/algorithm.md); sigma is the one a
+// user is expected to set.
+struct Params {
+  // Normal threshold of Algorithm 2 on the 1 - |cos| scale, in (0, 1]: a candidate joins when
+  // 1 - |n_q . n_c| < sigma. Small: more segments; 1: one segment per connected part.
+  double sigma = 0.02;
+  int threads = 0;  // 0: OpenMP's default
+
+  // Advanced options: the readings of the paper where it is ambiguous.
+  NormalMethod normal_method = NormalMethod::Pca;
+  RobustNormalParams robust_normals;
+  NoiseRelocation relocation = NoiseRelocation::Off;
+  CurvatureGain curvature_gain = CurvatureGain::One;
+  ConnectivityRule connectivity = ConnectivityRule::Mutual;
+  NormalReference normal_reference = NormalReference::CurrentSeed;
+  SmallSegmentPolicy small_segments = SmallSegmentPolicy::Merge;
+  // Segments smaller than this many mean neighbourhoods (mean |FDN|) are small.
+  double min_segment_neighbourhoods = 1.0;
+  NeighbourhoodRadiusParams radius;
+};
+
+// Throws std::invalid_argument naming the parameter when a value is out of range.
+void validate(const Params& params);
+
+struct StageTiming {
+  std::string stage;
+  double seconds;
+};
+
+// The sigma-independent part. Arrays are per point in the input order; points with a
+// non-finite coordinate are left out of every stage (their entries are NaN).
+struct Analysis {
+  std::size_t point_count = 0;
+  std::vector<std::uint32_t> finite_points;  // input indices of the points used
+  double initial_radius = 0;                 // alpha0 (Eq. 1)
+  double radius = 0;                         // alpha (Eq. 3)
+  double mean_neighbours = 0;                // mean |FDN(p)|
+  Eigen::VectorXd density, diversity, score, curvature;
+  Normals normals;
+  Points relocated;  // p~ (Eq. 9) where relocation ran; else empty
+  std::vector<StageTiming> timings;
+
+  // Internal, in the spatial order the stages ran in; used by grow().
+  struct Work;
+  std::shared_ptr<const Work> work;
+};
+
+struct Result {
+  std::vector<int> labels;  // per input point; -1 for non-finite points and unassigned noise
+  std::vector<std::size_t> seeds;  // seeds[k]: input index of the point that started segment k
+  std::size_t segment_count = 0;
+  double sigma = 0;
+  Analysis analysis;
+  std::vector<StageTiming> timings;  // analysis stages then growing
+};
+
+// Throws std::invalid_argument for unusable points (too few finite ones, all identical, all
+// on one line), Cancelled when progress asked to stop.
+Analysis analyse(const Points& points, const Params& params = {},
+                 const ProgressCallback& progress = {});
+Result grow(const Analysis& analysis, const Params& params,
+            const ProgressCallback& progress = {});
+Result segment(const Points& points, const Params& params = {},
+               const ProgressCallback& progress = {});
+
+// Smallest number of finite points segment() accepts.
+constexpr std::size_t min_point_count = 16;
+
+}  // namespace adaseg
