@@ -50,3 +50,7 @@ if(ADASEG_BUILD_CLI)
   target_link_libraries(adaseg_cli PRIVATE adaseg)
   install(TARGETS adaseg_cli RUNTIME DESTINATION bin)
 endif()
+
+add_executable(adaseg_benchmark bench/benchmark.cpp)
+target_link_libraries(adaseg_benchmark PRIVATE adaseg)
+target_include_directories(adaseg_benchmark PRIVATE ${NANOFLANN_INCLUDE_DIR})

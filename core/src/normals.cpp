@@ -4,7 +4,9 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace adaseg {
 namespace {
@@ -82,6 +84,21 @@ Normals estimate_normals(const Points& points, const Neighbourhoods& neighbourho
   }
   orient_outwards(normals, points);
   return normals;
+}
+
+double normal_spread(const Neighbourhoods& neighbourhoods, const Normals& normals,
+                     Execution& execution) {
+  const std::size_t n = neighbourhoods.point_count();
+  std::vector<double> spread(n, 0.0);
+  parallel_for(n, execution, [&](std::size_t i) {
+    double sum = 0;
+    for (const std::uint32_t* j = neighbourhoods.begin(i); j != neighbourhoods.end(i); ++j)
+      sum += 1.0 - std::fabs(normals.row(i).dot(normals.row(*j)));
+    spread[i] = neighbourhoods.size(i) ? sum / static_cast<double>(neighbourhoods.size(i)) : 0.0;
+  });
+  if (n == 0) return 0.0;
+  std::nth_element(spread.begin(), spread.begin() + static_cast<std::ptrdiff_t>(n / 2), spread.end());
+  return spread[n / 2];
 }
 
 Relocation relocate_points(const Points& points, const Neighbourhoods& neighbourhoods,

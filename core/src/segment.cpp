@@ -6,6 +6,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -26,8 +27,9 @@ struct Analysis::Work {
 
 void validate(const Params& params) {
   auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
-  if (!(params.sigma > 0 && params.sigma <= 1))
-    fail("sigma must be in (0, 1] (a 1 - |cos| normal threshold); got " + std::to_string(params.sigma));
+  if (params.sigma && !(*params.sigma > 0 && *params.sigma <= 1))
+    fail("sigma must be in (0, 1] (a 1 - |cos| normal threshold); got " + std::to_string(*params.sigma));
+  if (!(params.sigma_factor > 0)) fail("sigma_factor must be positive");
   if (params.threads < 0) fail("threads must be 0 (automatic) or positive");
   if (!(params.robust_normals.residual_scale > 0))
     fail("robust_normals.residual_scale must be positive");
@@ -170,6 +172,8 @@ Analysis analyse(const Points& points, const Params& params, const ProgressCallb
                                      params.normal_method, params.robust_normals, execution);
   }
 
+  analysis.normal_spread = normal_spread(work->neighbourhoods, work->normals, execution);
+
   clock.begin("curvature");
   const Eigen::VectorXd curvature = moment_curvature(*curvature_points, work->neighbourhoods,
                                                      moments, radius.radius, params.curvature_gain);
@@ -195,12 +199,13 @@ Result grow(const Analysis& analysis, const Params& params, const ProgressCallba
   const Analysis::Work& work = *analysis.work;
   Execution execution(params.threads, progress);
   Result result;
-  result.sigma = params.sigma;
+  result.sigma = params.sigma ? *params.sigma
+                              : std::clamp(params.sigma_factor * analysis.normal_spread, 1e-6, 1.0);
   result.timings = analysis.timings;
   StageClock clock(execution, result.timings);
   clock.begin("growing");
   Segments segments = grow_regions(work.neighbourhoods, work.normals, *work.connectivity,
-                                   work.seed_order, params.sigma, params.normal_reference);
+                                   work.seed_order, result.sigma, params.normal_reference);
   const auto min_size = static_cast<std::size_t>(
       std::lround(params.min_segment_neighbourhoods * analysis.mean_neighbours));
   resolve_small_segments(segments, work.neighbourhoods, min_size, params.small_segments);

@@ -46,6 +46,11 @@ bool have_ceres();
 double normal_objective(const Points& points, std::size_t point, const std::uint32_t* first,
                         const std::uint32_t* last, double lambda, const Eigen::Vector3d& normal);
 
+// How much normals vary inside a neighbourhood: the median over points p of the mean of
+// 1 - |n_p . n_q| over q in FDN(p). Noise and sampling raise it; the automatic sigma scales it.
+double normal_spread(const Neighbourhoods& neighbourhoods, const Normals& normals,
+                     Execution& execution);
+
 struct Relocation {
   Points positions;  // p~ per point
   Normals normals;   // the n that goes with it

@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,7 +29,9 @@ enum class NoiseRelocation { Off, On };
 struct Params {
   // Normal threshold of Algorithm 2 on the 1 - |cos| scale, in (0, 1]: a candidate joins when
   // 1 - |n_q . n_c| < sigma. Small: more segments; 1: one segment per connected part.
-  double sigma = 0.02;
+  // Unset: automatic, sigma_factor times the cloud's own normal spread (Analysis).
+  std::optional<double> sigma;
+  double sigma_factor = 2.0;
   int threads = 0;  // 0: OpenMP's default
 
   // Advanced options: the readings of the paper where it is ambiguous.
@@ -60,6 +63,7 @@ struct Analysis {
   double initial_radius = 0;                 // alpha0 (Eq. 1)
   double radius = 0;                         // alpha (Eq. 3)
   double mean_neighbours = 0;                // mean |FDN(p)|
+  double normal_spread = 0;                  // median over p of mean 1 - |n_p . n_q|, q in FDN(p)
   Eigen::VectorXd density, diversity, score, curvature;
   Normals normals;
   Points relocated;  // p~ (Eq. 9) where relocation ran; else empty
@@ -74,7 +78,7 @@ struct Result {
   std::vector<int> labels;  // per input point; -1 for non-finite points and unassigned noise
   std::vector<std::size_t> seeds;  // seeds[k]: input index of the point that started segment k
   std::size_t segment_count = 0;
-  double sigma = 0;
+  double sigma = 0;  // the threshold used (automatic or given)
   Analysis analysis;
   std::vector<StageTiming> timings;  // analysis stages then growing
 };
