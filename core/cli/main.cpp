@@ -43,9 +43,9 @@ IN: .ply (ASCII/binary), .pcd (ASCII/binary), .xyz/.txt/.csv, .off/.obj/.stl (me
 options:
   -o, --output FILE        PLY with an int 'label' (-1: unassigned), a colour per segment
                            and every property of the input (clashing ones renamed input_*)
-  --sigma S                normal threshold on the 1 - |cos| scale, 0 < S <= 1; smaller
-                           gives more segments (default: automatic, from the cloud's own
-                           normal spread)
+  --sigma S|auto           normal threshold on the 1 - |cos| scale, 0 < S <= 1; smaller
+                           gives more segments (default 0.003, about 4.4 degrees); auto:
+                           sigma-factor times the cloud's own normal spread
   --threads N              worker threads (default: all cores)
   --stats FILE.json        alpha, sigma, segment sizes, seeds and seconds per stage
   --decision-graph FILE    the decision graph (rho against delta, seeds marked) as SVG, and
@@ -56,15 +56,15 @@ options:
   --truth NAME             (evaluate) the per-point property holding the true parts
 
 advanced (the paper's ambiguous readings; defaults measured, see docs/algorithm.md):
-  --normals pca|robust|ceres        Eq. 8 solver (default pca)
+  --normals pca|robust|ceres        Eq. 8 solver (default robust)
   --residual-scale X                lambda = 1/(X alpha)^2 in Eqs. 8-9 (default 0.25)
   --relocation off|on               noise relocation, Eq. 9 (default off)
   --curvature-gain one|printed      G in Eq. 12 (default one)
   --connectivity mutual|own         reading of Sect. 4.2 (default mutual)
   --reference current|segment       normal compared with: current seed or segment's first
   --small-segments merge|unassign|keep   (default merge)
-  --min-segment X                   small = fewer than X mean neighbourhoods (default 2)
-  --sigma-factor X                  automatic sigma = X times the normal spread (default 2)
+  --min-segment X                   small = fewer than X mean neighbourhoods (default 3)
+  --sigma-factor X                  with --sigma auto: X times the normal spread (default 2)
 )";
 
 class UsageError : public std::runtime_error {
@@ -120,7 +120,11 @@ Options parse(int argc, char** argv) {
       return args[++i];
     };
     if (a == "-o" || a == "--output") o.output = value();
-    else if (a == "--sigma") o.params.sigma = parse_number(a, value());
+    else if (a == "--sigma") {
+      const std::string& v = value();
+      if (v == "auto") o.params.sigma.reset();
+      else o.params.sigma = parse_number(a, v);
+    }
     else if (a == "--threads") {
       const double t = parse_number(a, value());
       if (t < 1 || t != static_cast<int>(t)) throw UsageError("--threads must be a positive whole number");

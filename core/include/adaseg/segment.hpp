@@ -29,13 +29,14 @@ enum class NoiseRelocation { Off, On };
 struct Params {
   // Normal threshold of Algorithm 2 on the 1 - |cos| scale, in (0, 1]: a candidate joins when
   // 1 - |n_q . n_c| < sigma. Small: more segments; 1: one segment per connected part.
-  // Unset: automatic, sigma_factor times the cloud's own normal spread (Analysis).
-  std::optional<double> sigma;
+  // Unset: automatic, sigma_factor times the cloud's own normal spread (Analysis); measured
+  // worse than the fixed default on held-out data, so an option (docs/algorithm.md).
+  std::optional<double> sigma = 0.003;
   double sigma_factor = 2.0;
   int threads = 0;  // 0: OpenMP's default
 
   // Advanced options: the readings of the paper where it is ambiguous.
-  NormalMethod normal_method = NormalMethod::Pca;
+  NormalMethod normal_method = NormalMethod::Robust;
   RobustNormalParams robust_normals;
   NoiseRelocation relocation = NoiseRelocation::Off;
   CurvatureGain curvature_gain = CurvatureGain::One;
@@ -43,7 +44,7 @@ struct Params {
   NormalReference normal_reference = NormalReference::CurrentSeed;
   SmallSegmentPolicy small_segments = SmallSegmentPolicy::Merge;
   // Segments smaller than this many mean neighbourhoods (mean |FDN|) are small.
-  double min_segment_neighbourhoods = 1.0;
+  double min_segment_neighbourhoods = 3.0;
   NeighbourhoodRadiusParams radius;
 };
 
