@@ -135,9 +135,8 @@ Neighbourhoods radius_neighbourhoods(const NeighbourIndex& index, double radius,
     auto& out = block_indices[b];
     const std::size_t last = std::min(n, (b + 1) * block);
     for (std::size_t i = b * block; i < last; ++i) {
+      // In the tree's order: deterministic, and spatially coherent like the points.
       index.within(points.row(i).data(), radius, found);
-      // Ascending index order: neighbours close in memory are read together later.
-      std::sort(found.begin(), found.end());
       result.offsets[i + 1] = found.size();
       out.insert(out.end(), found.begin(), found.end());
     }

@@ -51,15 +51,20 @@ double normal_objective(const Points& points, std::size_t point, const std::uint
 Eigen::Vector3d robust_normal(const Points& points, std::size_t point, const std::uint32_t* first,
                               const std::uint32_t* last, double lambda,
                               const Eigen::Vector3d& initial, const RobustNormalParams& params) {
-  const Eigen::Vector3d origin = points.row(point).transpose();
+  // The offsets o_k are gathered once: every iteration reads them again.
+  thread_local std::vector<Eigen::Vector3d> offsets;
+  offsets.clear();
+  for (const std::uint32_t* j = first; j != last; ++j)
+    offsets.push_back((points.row(*j) - points.row(point)).transpose());
   Eigen::Vector3d n = initial.normalized();
   for (int it = 0; it < params.max_iterations; ++it) {
     const Eigen::Vector3d previous = n;
-    n = weighted_smallest_axis(points, origin, first, last, Eigen::Vector3d::Zero(),
-                               [&](const Eigen::Vector3d& o) {
-                                 const double r = o.dot(previous);
-                                 return std::exp(-lambda * r * r);
-                               });
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    for (const Eigen::Vector3d& o : offsets) {
+      const double r = o.dot(previous);
+      scatter.noalias() += std::exp(-lambda * r * r) * (o * o.transpose());
+    }
+    n = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(0);
     if (1.0 - std::fabs(n.dot(previous)) < params.tolerance) break;
   }
   return n;

@@ -38,7 +38,8 @@ class NeighbourIndex {
   std::unique_ptr<Tree> tree_;
 };
 
-// FDN(p) for every point, p itself included, as compressed rows.
+// FDN(p) for every point, p itself included, as compressed rows (each row in the kd-tree's
+// order, which depends only on the points).
 struct Neighbourhoods {
   std::vector<std::uint64_t> offsets;  // size N + 1
   std::vector<std::uint32_t> indices;

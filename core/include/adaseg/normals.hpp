@@ -22,7 +22,7 @@ enum class NormalMethod {
 struct RobustNormalParams {
   double residual_scale = 0.25;  // lambda = 1 / (residual_scale * alpha)^2
   int max_iterations = 8;
-  double tolerance = 1e-10;  // stop once 1 - |n_new . n_old| falls below it
+  double tolerance = 1e-7;  // stop once 1 - |n_new . n_old| falls below it (about 0.03 deg)
 };
 
 // Unit normals, one per point, oriented so that they point away from the cloud's centroid
