@@ -54,3 +54,6 @@ endif()
 add_executable(adaseg_benchmark bench/benchmark.cpp)
 target_link_libraries(adaseg_benchmark PRIVATE adaseg)
 target_include_directories(adaseg_benchmark PRIVATE ${NANOFLANN_INCLUDE_DIR})
+
+add_executable(adaseg_sweep bench/sweep.cpp)
+target_link_libraries(adaseg_sweep PRIVATE adaseg)

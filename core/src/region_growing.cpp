@@ -45,7 +45,8 @@ int find_root(std::vector<int>& parent, int s) {
 }  // namespace
 
 void resolve_small_segments(Segments& segments, const Neighbourhoods& neighbourhoods,
-                            std::size_t min_size, SmallSegmentPolicy policy) {
+                            std::size_t min_size, std::size_t min_isolated_size,
+                            SmallSegmentPolicy policy) {
   const int count = static_cast<int>(segments.segment_seeds.size());
   std::vector<std::size_t> size(count, 0);
   for (int l : segments.labels)
@@ -89,7 +90,8 @@ void resolve_small_segments(Segments& segments, const Neighbourhoods& neighbourh
         for (int t : touched) shared[t] = 0;
         touched.clear();
         if (target < 0) {
-          unassigned[root] = true;  // an isolated cluster smaller than a neighbourhood: noise
+          // Isolated: a part of its own (a separate leaf, an object), or noise when tiny.
+          if (root_size[root] < min_isolated_size) unassigned[root] = true;
           continue;
         }
         parent[root] = target;

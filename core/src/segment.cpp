@@ -35,6 +35,7 @@ void validate(const Params& params) {
     fail("robust_normals.residual_scale must be positive");
   if (params.robust_normals.max_iterations < 1) fail("robust_normals.max_iterations must be >= 1");
   if (!(params.min_segment_neighbourhoods >= 0)) fail("min_segment_neighbourhoods must be >= 0");
+  if (!(params.min_isolated_neighbourhoods >= 0)) fail("min_isolated_neighbourhoods must be >= 0");
   if (!(params.radius.normal_weight_width > 0)) fail("radius.normal_weight_width must be positive");
   if (params.normal_method == NormalMethod::Ceres && !have_ceres())
     fail("normal_method Ceres: this build has no Ceres");
@@ -208,7 +209,10 @@ Result grow(const Analysis& analysis, const Params& params, const ProgressCallba
                                    work.seed_order, result.sigma, params.normal_reference);
   const auto min_size = static_cast<std::size_t>(
       std::lround(params.min_segment_neighbourhoods * analysis.mean_neighbours));
-  resolve_small_segments(segments, work.neighbourhoods, min_size, params.small_segments);
+  const auto min_isolated_size = static_cast<std::size_t>(
+      std::lround(params.min_isolated_neighbourhoods * analysis.mean_neighbours));
+  resolve_small_segments(segments, work.neighbourhoods, min_size, min_isolated_size,
+                         params.small_segments);
   clock.finish();
 
   result.labels.assign(analysis.point_count, -1);

@@ -30,7 +30,9 @@ Segments grow_regions(const Neighbourhoods& neighbourhoods, const Normals& norma
                       NormalReference reference);
 
 enum class SmallSegmentPolicy {
-  Merge,     // into the segment it shares most neighbour pairs with; isolated ones unassigned
+  Merge,     // into the segment it shares most neighbour pairs with; an isolated one (no
+             // neighbour pair with another segment) stays if it has min_isolated_size points,
+             // else it is unassigned
   Unassign,  // label -1
   Keep,      // as grown
 };
@@ -38,6 +40,7 @@ enum class SmallSegmentPolicy {
 // Segments of fewer than min_size points, smallest first, are dealt with by policy; the
 // rest are renumbered 0..k-1 keeping their order.
 void resolve_small_segments(Segments& segments, const Neighbourhoods& neighbourhoods,
-                            std::size_t min_size, SmallSegmentPolicy policy);
+                            std::size_t min_size, std::size_t min_isolated_size,
+                            SmallSegmentPolicy policy);
 
 }  // namespace adaseg

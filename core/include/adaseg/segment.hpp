@@ -45,6 +45,9 @@ struct Params {
   SmallSegmentPolicy small_segments = SmallSegmentPolicy::Merge;
   // Segments smaller than this many mean neighbourhoods (mean |FDN|) are small.
   double min_segment_neighbourhoods = 3.0;
+  // A small segment with no neighbour in another segment stays a segment when it has at least
+  // this many mean neighbourhoods of points; smaller, it is noise (label -1).
+  double min_isolated_neighbourhoods = 1.0;
   NeighbourhoodRadiusParams radius;
 };
 
