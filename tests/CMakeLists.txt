@@ -17,3 +17,8 @@ endfunction()
 # I/O
 adaseg_add_test(test_io)
 adaseg_add_test(test_decision_graph)
+
+# Algorithm stages
+adaseg_add_test(test_scale)
+adaseg_add_test(test_neighbours)
+adaseg_add_test(test_density_diversity)
