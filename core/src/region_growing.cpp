@@ -94,6 +94,7 @@ void resolve_small_segments(Segments& segments, const Neighbourhoods& neighbourh
         }
         parent[root] = target;
         root_size[target] += root_size[root];
+        members[target].insert(members[target].end(), members[root].begin(), members[root].end());
       }
     }
   }
