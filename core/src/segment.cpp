@@ -53,6 +53,7 @@ class StageClock {
   void finish() {
     if (stage_.empty()) return;
     execution_.report(1.0);
+    execution_.throw_if_cancelled();
     const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start_;
     timings_.push_back({stage_, elapsed.count()});
     stage_.clear();
