@@ -87,9 +87,10 @@ TEST(Segment, NinetyDegreeCreaseGivesTwoSegments) {
         for (const auto& [l, n] : table[t])
           if (n > best) best = n, majority = l;
         for (std::size_t i = 0; i < c.labels.size(); ++i)
-          if (c.labels[i] == t && r.labels[i] != majority)
+          if (c.labels[i] == t && r.labels[i] != majority) {
             ASSERT_LT(crease_distance(c.points, static_cast<Eigen::Index>(i)), 1.5 * r.analysis.radius)
                 << "seed " << seed << " point " << i;
+          }
       }
     }
   }
@@ -371,7 +372,9 @@ TEST(Segment, ProgressSeesEveryStageWithFractionsInZeroOne) {
     if (seen.empty() || seen.back() != stage) {
       seen.push_back(stage);
       EXPECT_EQ(fraction, 0.0) << stage << " opens at 0";
-      if (k > 0) EXPECT_EQ(calls[k - 1].second, 1.0) << calls[k - 1].first << " closes at 1";
+      if (k > 0) {
+        EXPECT_EQ(calls[k - 1].second, 1.0) << calls[k - 1].first << " closes at 1";
+      }
     } else {
       EXPECT_GE(fraction, calls[k - 1].second) << stage;
     }
@@ -422,7 +425,9 @@ TEST(Segment, MinusOneOnlyForNonFiniteOrIsolatedSmallClusters) {
     EXPECT_EQ(r.labels[finite_rows + 1], -1);
     if (policy == SmallSegmentPolicy::Keep) {
       for (Eigen::Index i = 0; i < p.rows(); ++i)
-        if (p.row(i).allFinite()) EXPECT_GE(r.labels[i], 0) << "row " << i;
+        if (p.row(i).allFinite()) {
+          EXPECT_GE(r.labels[i], 0) << "row " << i;
+        }
       continue;
     }
     // Far outliers and far tight clusters are isolated small segments: unassigned.
