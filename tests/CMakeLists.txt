@@ -17,3 +17,13 @@ endfunction()
 # I/O
 adaseg_add_test(test_io)
 adaseg_add_test(test_decision_graph)
+
+# Algorithm stages
+adaseg_add_test(test_scale)
+adaseg_add_test(test_neighbours)
+adaseg_add_test(test_density_diversity)
+adaseg_add_test(test_normals)
+adaseg_add_test(test_curvature)
+adaseg_add_test(test_region_growing)
+adaseg_add_test(test_metrics)
+adaseg_add_test(test_segment)
