@@ -7,6 +7,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace adaseg {
 
@@ -22,10 +23,29 @@ class InputError : public std::runtime_error {
 // the mesh's vertices are the points). Non-finite coordinates are kept as read.
 PointCloud read_point_cloud(const std::string& path);
 
+// The readers behind read_point_cloud, one per format, for callers that know the format
+// whatever the file is called. Same error policy as read_point_cloud.
+PointCloud read_ply(const std::string& path);
+PointCloud read_pcd(const std::string& path);
+// Delimited text (.xyz, .txt, .csv): whitespace- or comma-separated columns, '#' comments.
+PointCloud read_xyz(const std::string& path);
+PointCloud read_off(const std::string& path);
+PointCloud read_obj(const std::string& path);
+PointCloud read_stl(const std::string& path);
+
 enum class PlyEncoding { BinaryLittleEndian, Ascii };
 
 // Writes positions with cloud.position_type and every property with its own type, atomically.
 void write_ply(const std::string& path, const PointCloud& cloud,
                PlyEncoding encoding = PlyEncoding::BinaryLittleEndian);
+
+namespace detail {
+// Shared by the readers; not part of the stable interface.
+// The whole file; throws InputError (naming the path) if it is missing, unreadable or empty.
+std::string read_file_contents(const std::string& path);
+// Parses the whole of token as a number, independent of the locale: decimal or exponent
+// notation, an optional sign, nan and inf. False if anything is left over or it is empty.
+bool parse_double(std::string_view token, double& value);
+}  // namespace detail
 
 }  // namespace adaseg
