@@ -6,7 +6,7 @@ include(GoogleTest)
 get_filename_component(ADASEG_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 function(adaseg_add_test name)
   add_executable(${name} ${name}.cpp ${ARGN})
-  target_link_libraries(${name} PRIVATE adaseg GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE adaseg GTest::gmock GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     ADASEG_DATA_DIR="${ADASEG_DATA_DIR}"
