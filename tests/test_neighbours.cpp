@@ -36,9 +36,10 @@ void expect_neighbourhoods_match_brute_force(const Points& points, double radius
   EXPECT_EQ(fdn.radius, radius);
   std::size_t total = 0;
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
-    const std::vector<std::uint32_t> row(fdn.begin(i), fdn.end(i));
+    // Rows come in the kd-tree's order; as sets they must match.
+    std::vector<std::uint32_t> row(fdn.begin(i), fdn.end(i));
+    std::sort(row.begin(), row.end());
     const std::vector<std::uint32_t> expected = brute_within(points, points.row(i).data(), radius);
-    ASSERT_TRUE(std::is_sorted(row.begin(), row.end())) << "row " << i;
     ASSERT_TRUE(std::binary_search(row.begin(), row.end(), static_cast<std::uint32_t>(i))) << "row " << i;
     ASSERT_EQ(row, expected) << "row " << i;
     total += row.size();
@@ -82,7 +83,7 @@ TEST(RadiusNeighbourhoods, SymmetricRelation) {
   const Neighbourhoods fdn = radius_neighbourhoods(index, 0.07, execution);
   for (std::size_t i = 0; i < fdn.point_count(); ++i)
     for (const std::uint32_t* j = fdn.begin(i); j != fdn.end(i); ++j)
-      ASSERT_TRUE(std::binary_search(fdn.begin(*j), fdn.end(*j), static_cast<std::uint32_t>(i)));
+      ASSERT_NE(std::find(fdn.begin(*j), fdn.end(*j), static_cast<std::uint32_t>(i)), fdn.end(*j));
 }
 
 TEST(RadiusNeighbourhoods, SameWithOneAndTwoThreads) {

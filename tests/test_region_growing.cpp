@@ -285,22 +285,30 @@ Segments five_segments() {
 
 TEST(ResolveSmallSegments, MergeIntoTheMostSharedNeighbourAndUnassignIsolated) {
   Segments s = five_segments();
-  resolve_small_segments(s, five_segment_neighbourhoods(), 3, SmallSegmentPolicy::Merge);
+  resolve_small_segments(s, five_segment_neighbourhoods(), 3, 3, SmallSegmentPolicy::Merge);
   // C joins B (2 pairs vs 1); D is isolated: -1. Survivors A, B, E renumbered 0, 1, 2.
   EXPECT_EQ(s.labels, (std::vector<int>{0, 0, 0, 0, 1, 1, 1, 1, 1, -1, -1, 2, 2, 2}));
   EXPECT_EQ(s.segment_seeds, (std::vector<std::uint32_t>{0, 5, 11}));
 }
 
+TEST(ResolveSmallSegments, IsolatedSegmentsOfAtLeastMinIsolatedSizeStay) {
+  // min_isolated_size 2: D (2 points, isolated) is a part of its own; with 3 it is noise.
+  Segments s = five_segments();
+  resolve_small_segments(s, five_segment_neighbourhoods(), 3, 2, SmallSegmentPolicy::Merge);
+  EXPECT_EQ(s.labels, (std::vector<int>{0, 0, 0, 0, 1, 1, 1, 1, 1, 2, 2, 3, 3, 3}));
+  EXPECT_EQ(s.segment_seeds, (std::vector<std::uint32_t>{0, 5, 9, 11}));
+}
+
 TEST(ResolveSmallSegments, Unassign) {
   Segments s = five_segments();
-  resolve_small_segments(s, five_segment_neighbourhoods(), 3, SmallSegmentPolicy::Unassign);
+  resolve_small_segments(s, five_segment_neighbourhoods(), 3, 3, SmallSegmentPolicy::Unassign);
   EXPECT_EQ(s.labels, (std::vector<int>{0, 0, 0, 0, -1, 1, 1, 1, 1, -1, -1, 2, 2, 2}));
   EXPECT_EQ(s.segment_seeds, (std::vector<std::uint32_t>{0, 5, 11}));
 }
 
 TEST(ResolveSmallSegments, Keep) {
   Segments s = five_segments();
-  resolve_small_segments(s, five_segment_neighbourhoods(), 3, SmallSegmentPolicy::Keep);
+  resolve_small_segments(s, five_segment_neighbourhoods(), 3, 3, SmallSegmentPolicy::Keep);
   EXPECT_EQ(s.labels, five_segments().labels);
   EXPECT_EQ(s.segment_seeds, five_segments().segment_seeds);
 }
@@ -308,13 +316,13 @@ TEST(ResolveSmallSegments, Keep) {
 TEST(ResolveSmallSegments, MinSizeBoundary) {
   // min_size 4: E (3 points) is small too, and isolated; A and B (4) are not.
   Segments s = five_segments();
-  resolve_small_segments(s, five_segment_neighbourhoods(), 4, SmallSegmentPolicy::Merge);
+  resolve_small_segments(s, five_segment_neighbourhoods(), 4, 4, SmallSegmentPolicy::Merge);
   EXPECT_EQ(s.labels, (std::vector<int>{0, 0, 0, 0, 1, 1, 1, 1, 1, -1, -1, -1, -1, -1}));
   EXPECT_EQ(s.segment_seeds, (std::vector<std::uint32_t>{0, 5}));
   // min_size 0 or 1: nothing is small.
   for (std::size_t min_size : {0u, 1u}) {
     Segments t = five_segments();
-    resolve_small_segments(t, five_segment_neighbourhoods(), min_size, SmallSegmentPolicy::Merge);
+    resolve_small_segments(t, five_segment_neighbourhoods(), min_size, min_size, SmallSegmentPolicy::Merge);
     EXPECT_EQ(t.labels, five_segments().labels);
   }
 }
@@ -326,7 +334,7 @@ TEST(ResolveSmallSegments, TiesGoToTheEarlierSegment) {
   Segments s;
   s.labels = {0, 0, 1, 2, 2};
   s.segment_seeds = {0, 2, 3};
-  resolve_small_segments(s, n, 2, SmallSegmentPolicy::Merge);
+  resolve_small_segments(s, n, 2, 2, SmallSegmentPolicy::Merge);
   EXPECT_EQ(s.labels, (std::vector<int>{0, 0, 0, 1, 1}));
   EXPECT_EQ(s.segment_seeds, (std::vector<std::uint32_t>{0, 3}));
 }
@@ -339,7 +347,7 @@ TEST(ResolveSmallSegments, SmallMergedIntoSmallThatBecomesLargeEnoughStays) {
   Segments s;
   s.labels = {0, 0, 0, 0, 1, 1, 2};
   s.segment_seeds = {0, 4, 6};
-  resolve_small_segments(s, n, 3, SmallSegmentPolicy::Merge);
+  resolve_small_segments(s, n, 3, 3, SmallSegmentPolicy::Merge);
   EXPECT_EQ(s.labels, (std::vector<int>{0, 0, 0, 0, 1, 1, 1}));
   EXPECT_EQ(s.segment_seeds, (std::vector<std::uint32_t>{0, 4}));
 }
@@ -357,7 +365,7 @@ TEST(ResolveSmallSegments, MergedSmallSegmentsKeepTheirOutsideContacts) {
   Segments s;
   s.labels = {0, 0, 0, 0, 0, 1, 1, 2};
   s.segment_seeds = {0, 5, 7};
-  resolve_small_segments(s, n, 4, SmallSegmentPolicy::Merge);
+  resolve_small_segments(s, n, 4, 4, SmallSegmentPolicy::Merge);
   EXPECT_EQ(s.labels, std::vector<int>(8, 0));
   EXPECT_EQ(s.segment_seeds, (std::vector<std::uint32_t>{0}));
 }
@@ -377,7 +385,7 @@ TEST(ResolveSmallSegments, RenumbersInSeedOrder) {
   Segments s;
   s.labels = {0, 0, 1, 2, 2, 3, 4, 4};
   s.segment_seeds = {1, 2, 4, 5, 7};
-  resolve_small_segments(s, n, 2, SmallSegmentPolicy::Merge);
+  resolve_small_segments(s, n, 2, 2, SmallSegmentPolicy::Merge);
   EXPECT_EQ(s.labels, (std::vector<int>{0, 0, 0, 1, 1, 2, 2, 2}));
   EXPECT_EQ(s.segment_seeds, (std::vector<std::uint32_t>{1, 4, 7}));
 }

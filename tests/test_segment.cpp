@@ -24,7 +24,7 @@ using namespace adaseg_test;
 
 namespace {
 
-Params single_threaded(double sigma = Params{}.sigma) {
+Params single_threaded(double sigma = *Params{}.sigma) {
   Params p;
   p.threads = 1;
   p.sigma = sigma;

@@ -58,6 +58,7 @@ options:
 advanced (the paper's ambiguous readings; defaults measured, see docs/algorithm.md):
   --normals pca|robust|ceres        Eq. 8 solver (default robust)
   --residual-scale X                lambda = 1/(X alpha)^2 in Eqs. 8-9 (default 0.25)
+  --reweighting welsch|stationary   robust solver's weights (default welsch)
   --relocation off|on               noise relocation, Eq. 9 (default off)
   --curvature-gain one|printed      G in Eq. 12 (default one)
   --connectivity mutual|own         reading of Sect. 4.2 (default mutual)
@@ -148,6 +149,9 @@ Options parse(int argc, char** argv) {
       o.params.normal_method = parse_choice<NormalMethod>(
           a, value(), {{"pca", NormalMethod::Pca}, {"robust", NormalMethod::Robust}, {"ceres", NormalMethod::Ceres}});
     else if (a == "--residual-scale") o.params.robust_normals.residual_scale = parse_number(a, value());
+    else if (a == "--reweighting")
+      o.params.robust_normals.reweighting = parse_choice<Reweighting>(
+          a, value(), {{"welsch", Reweighting::Welsch}, {"stationary", Reweighting::Stationary}});
     else if (a == "--relocation")
       o.params.relocation = parse_choice<NoiseRelocation>(
           a, value(), {{"off", NoiseRelocation::Off}, {"on", NoiseRelocation::On}});

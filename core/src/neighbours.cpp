@@ -145,11 +145,13 @@ Neighbourhoods radius_neighbourhoods(const NeighbourIndex& index, double radius,
   result.indices.resize(result.offsets.back());
   std::vector<std::uint64_t> block_start(blocks + 1, 0);
   for (std::size_t b = 0; b < blocks; ++b) block_start[b + 1] = block_start[b] + block_indices[b].size();
-  parallel_for(blocks, execution, [&](std::size_t b) {
+  // Packing is quick next to the search: no progress of its own.
+#pragma omp parallel for schedule(static) num_threads(execution.threads())
+  for (std::ptrdiff_t b = 0; b < static_cast<std::ptrdiff_t>(blocks); ++b) {
     std::copy(block_indices[b].begin(), block_indices[b].end(),
               result.indices.begin() + static_cast<std::ptrdiff_t>(block_start[b]));
     std::vector<std::uint32_t>().swap(block_indices[b]);
-  });
+  }
   return result;
 }
 

@@ -61,8 +61,9 @@ Eigen::Vector3d robust_normal(const Points& points, std::size_t point, const std
     const Eigen::Vector3d previous = n;
     Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
     for (const Eigen::Vector3d& o : offsets) {
-      const double r = o.dot(previous);
-      scatter.noalias() += std::exp(-lambda * r * r) * (o * o.transpose());
+      const double t = lambda * o.dot(previous) * o.dot(previous);
+      const double w = params.reweighting == Reweighting::Welsch ? std::exp(-t) : std::exp(-t) * (1.0 - t);
+      scatter.noalias() += w * (o * o.transpose());
     }
     n = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(0);
     if (1.0 - std::fabs(n.dot(previous)) < params.tolerance) break;

@@ -15,11 +15,16 @@ Segments grow_regions(const Neighbourhoods& neighbourhoods, const Normals& norma
   Segments result;
   result.labels.assign(n, -1);
   std::deque<std::uint32_t> region_seeds;  // Sc
+  // Points that have been region seeds. A point of the segment that joined through one seed
+  // without being connected to it may still be connected to a later one: it becomes a seed
+  // then, so the segment does not depend on the order its points are visited in.
+  std::vector<char> seeded(n, 0);
   for (const std::uint32_t seed : seed_order) {
     if (result.labels[seed] >= 0) continue;
     const int label = static_cast<int>(result.segment_seeds.size());
     result.segment_seeds.push_back(seed);
     result.labels[seed] = label;
+    seeded[seed] = 1;
     region_seeds.assign(1, seed);
     while (!region_seeds.empty()) {
       const std::uint32_t current = region_seeds.front();
@@ -27,10 +32,14 @@ Segments grow_regions(const Neighbourhoods& neighbourhoods, const Normals& norma
       const Eigen::RowVector3d ref =
           normals.row(reference == NormalReference::CurrentSeed ? current : seed);
       for (const std::uint32_t* q = neighbourhoods.begin(current); q != neighbourhoods.end(current); ++q) {
-        if (result.labels[*q] >= 0) continue;
+        const int existing = result.labels[*q];
+        if ((existing >= 0 && existing != label) || seeded[*q]) continue;
         if (1.0 - std::fabs(normals.row(*q).dot(ref)) >= sigma) continue;
         result.labels[*q] = label;
-        if (connectivity.connected(current, *q)) region_seeds.push_back(*q);
+        if (connectivity.connected(current, *q)) {
+          seeded[*q] = 1;
+          region_seeds.push_back(*q);
+        }
       }
     }
   }

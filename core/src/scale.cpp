@@ -42,14 +42,21 @@ Eigen::Vector3d geometric_median(const Points& points, int max_iterations) {
   for (int it = 0; it < max_iterations; ++it) {
     Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
     double weight_sum = 0;
+    int coincident = 0;
     for (Eigen::Index i = 0; i < points.rows(); ++i) {
       const Eigen::Vector3d p = points.row(i).transpose();
       const double d = (p - m).norm();
-      if (d < tiny) continue;  // the iterate sits on this point: leave it out of the weights
+      if (d < tiny) {  // the iterate sits on this point: leave it out of the weights
+        ++coincident;
+        continue;
+      }
       weighted += p / d;
       weight_sum += 1.0 / d;
     }
     if (weight_sum == 0) break;
+    // Vardi-Zhang: a data point is the median when the pull of all the others, a sum of unit
+    // vectors, is no stronger than its own multiplicity.
+    if (coincident > 0 && (weighted - weight_sum * m).norm() <= coincident) break;
     const Eigen::Vector3d next = weighted / weight_sum;
     const double step = (next - m).norm();
     m = next;

@@ -55,6 +55,7 @@ class StageClock {
   }
   void finish() {
     if (stage_.empty()) return;
+    execution_.begin_part(0, 1);
     execution_.report(1.0);
     execution_.throw_if_cancelled();
     const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start_;
@@ -159,13 +160,17 @@ Analysis analyse(const Points& points, const Params& params, const ProgressCallb
   work->seed_order = seed_order(score, rank);
 
   clock.begin("normals");
+  execution.begin_part(0.0, 0.15);
   LocalMoments moments = local_moments(work->points, work->neighbourhoods, execution);
+  execution.begin_part(0.15, 0.95);
   const Points* curvature_points = &work->points;
   Relocation relocation;
   if (params.relocation == NoiseRelocation::On) {
     clock.begin("relocation");
+    execution.begin_part(0.0, 0.8);
     relocation = relocate_points(work->points, work->neighbourhoods, moments, radius.radius,
                                  params.robust_normals, execution);
+    execution.begin_part(0.8, 0.95);
     moments = local_moments(relocation.positions, work->neighbourhoods, execution);
     work->normals = relocation.normals;
     curvature_points = &relocation.positions;
@@ -174,6 +179,7 @@ Analysis analyse(const Points& points, const Params& params, const ProgressCallb
                                      params.normal_method, params.robust_normals, execution);
   }
 
+  execution.begin_part(0.95, 1.0);
   analysis.normal_spread = normal_spread(work->neighbourhoods, work->normals, execution);
 
   clock.begin("curvature");

@@ -15,12 +15,23 @@ namespace adaseg {
 
 enum class NormalMethod {
   Pca,     // smallest axis of M1 (Eq. 11): the classical estimate
-  Robust,  // Eq. 8 by iteratively reweighted PCA: weights exp(-lambda r^2) from the previous n
+  Robust,  // Eq. 8 by iteratively reweighted PCA about p, from the PCA normal (see Reweighting)
   Ceres,   // Eq. 8 minimised as stated by Ceres on the unit sphere: the reference, slow
+};
+
+// The weights of the reweighted PCA, from the previous normal's residuals r.
+enum class Reweighting {
+  // exp(-lambda r^2): Eq. 8's own weight. Its fixed points are those of the Welsch loss
+  // sum (1 - exp(-lambda r^2)), which shares Eq. 8's weights but not its minimum.
+  Welsch,
+  // exp(-lambda r^2) (1 - lambda r^2): Eq. 8's gradient, so the fixed points are Eq. 8's
+  // stationary points (the Ceres solution); weights turn negative for r > residual scale.
+  Stationary,
 };
 
 struct RobustNormalParams {
   double residual_scale = 0.25;  // lambda = 1 / (residual_scale * alpha)^2
+  Reweighting reweighting = Reweighting::Welsch;
   int max_iterations = 8;
   double tolerance = 1e-7;  // stop once 1 - |n_new . n_old| falls below it (about 0.03 deg)
 };

@@ -25,6 +25,8 @@ class Execution {
 
   int threads() const { return threads_; }
   void begin_stage(const std::string& name);
+  // A stage made of several passes: the next reports cover [start, end] of the stage.
+  void begin_part(double start, double end);
   // Reports and polls for cancellation; returns false once cancelled.
   bool report(double fraction);
   bool cancelled() const { return cancelled_.load(std::memory_order_relaxed); }
@@ -36,6 +38,7 @@ class Execution {
   int threads_;
   ProgressCallback callback_;
   std::string stage_;
+  double part_start_ = 0, part_end_ = 1;
   std::atomic<bool> cancelled_{false};
 };
 
