@@ -45,13 +45,14 @@ int main(int argc, char** argv) {
   const std::vector<double> factors = {0.5, 1.0, 2.0, 4.0};  // automatic sigma
   std::printf("cloud,normals,relocation,gain,connectivity,reference,min_segment,sigma,ari,segments\n");
   for (const auto& [name, truth] : clouds) {
-    for (int normals = 0; normals < 2; ++normals)
+    for (int normals = 0; normals < 3; ++normals)
       for (int relocation = 0; relocation < 2; ++relocation)
         for (int gain = 0; gain < 2; ++gain)
           for (int connectivity = 0; connectivity < 2; ++connectivity) {
             if (relocation && normals) continue;  // relocation brings its own normals (Eq. 9)
             Params p;
             p.normal_method = normals ? NormalMethod::Robust : NormalMethod::Pca;
+            p.robust_normals.reweighting = normals == 2 ? Reweighting::Stationary : Reweighting::Welsch;
             p.relocation = relocation ? NoiseRelocation::On : NoiseRelocation::Off;
             p.curvature_gain = gain ? CurvatureGain::Printed : CurvatureGain::One;
             p.connectivity = connectivity ? ConnectivityRule::Own : ConnectivityRule::Mutual;
@@ -62,7 +63,8 @@ int main(int argc, char** argv) {
                 p.min_segment_neighbourhoods = min_segment;
                 auto run = [&](const std::string& sigma_name) {
                   const Result r = grow(analysis, p);
-                  std::printf("%s,%s,%s,%s,%s,%s,%.0f,%s,%.5f,%zu\n", name.c_str(), normals ? "robust" : "pca",
+                  std::printf("%s,%s,%s,%s,%s,%s,%.0f,%s,%.5f,%zu\n", name.c_str(),
+                              normals == 0 ? "pca" : normals == 1 ? "welsch" : "stationary",
                               relocation ? "on" : "off", gain ? "printed" : "one",
                               connectivity ? "own" : "mutual", reference ? "segment" : "current",
                               min_segment, sigma_name.c_str(), adjusted_rand_index(truth.labels, r.labels),
