@@ -27,3 +27,10 @@ adaseg_add_test(test_curvature)
 adaseg_add_test(test_region_growing)
 adaseg_add_test(test_metrics)
 adaseg_add_test(test_segment)
+
+# The command line, run as a user runs it
+if(ADASEG_BUILD_CLI)
+  adaseg_add_test(test_cli)
+  target_compile_definitions(test_cli PRIVATE ADASEG_CLI="$<TARGET_FILE:adaseg_cli>")
+  add_dependencies(test_cli adaseg_cli)
+endif()
