@@ -159,10 +159,9 @@ TEST_F(SegmentInvariance, ScalingBy1000) {
   EXPECT_NEAR(r.analysis.radius, 1000 * reference_->analysis.radius, 1e-9 * r.analysis.radius);
 }
 
-// Known failure (core bug, see the report): grow_regions makes a candidate a further seed
-// only if the first current seed that reaches it is connected to it, and candidates are
-// visited in FDN order, i.e. the Morton order of the coordinates. A rotation changes that
-// order and so which boundary points propagate: ARI ~0.97-0.98 against the unrotated run.
+// Growing must not depend on the order candidates are visited in (the Morton order of the
+// coordinates, which a rotation changes): a member connected to any seed of its segment
+// becomes a seed itself.
 TEST_F(SegmentInvariance, RotationAndTranslation) {
   for (double offset : {3.0, 1e6}) {
     const Points moved = transformed(scene_->points, generic_rotation(), Eigen::Vector3d(offset, -2 * offset, 0.5 * offset));
@@ -170,6 +169,20 @@ TEST_F(SegmentInvariance, RotationAndTranslation) {
     expect_same_segmentation(r.labels, r.segment_count);
     EXPECT_NEAR(r.analysis.radius, reference_->analysis.radius, 1e-6 * r.analysis.radius) << "offset " << offset;
   }
+}
+
+TEST_F(SegmentInvariance, DuplicatedPointsChangeNothingMuch) {
+  // Every point twice (a scan merged with itself): no error, both copies of a point get the
+  // same label, and the parts are found as well. (Not the identical segmentation: Eq. 1's
+  // alpha0 = diag / cbrt(N) shrinks by 2^(1/3) when N doubles.)
+  const Eigen::Index n = scene_->points.rows();
+  Points doubled(2 * n, 3);
+  doubled << scene_->points, scene_->points;
+  const Result r = segment(doubled, single_threaded());
+  for (Eigen::Index i = 0; i < n; ++i) ASSERT_EQ(r.labels[i], r.labels[i + n]) << "point " << i;
+  const std::vector<int> first(r.labels.begin(), r.labels.begin() + n);
+  EXPECT_GE(adjusted_rand_index(scene_->labels, first),
+            adjusted_rand_index(scene_->labels, reference_->labels) - 0.1);
 }
 
 TEST_F(SegmentInvariance, ShufflingThePointOrder) {
