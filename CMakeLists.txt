@@ -12,6 +12,7 @@ endif()
 option(ADASEG_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ADASEG_BUILD_CLI "Build the adaseg command line" ON)
 option(ADASEG_WITH_CERES "Build the Ceres reference solver for Eq. 8" ON)
+option(ADASEG_BUILD_PCL_BENCHMARK "Build the PCL region-growing comparison (needs libpcl-dev)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

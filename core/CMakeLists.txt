@@ -57,3 +57,17 @@ target_include_directories(adaseg_benchmark PRIVATE ${NANOFLANN_INCLUDE_DIR})
 
 add_executable(adaseg_sweep bench/sweep.cpp)
 target_link_libraries(adaseg_sweep PRIVATE adaseg)
+
+# PCL's region growing timed on the same clouds: a benchmark-only comparison (scripts/benchmark
+# turns it on), never needed to build or test.
+if(ADASEG_BUILD_PCL_BENCHMARK)
+  find_package(PCL 1.10 QUIET COMPONENTS common search features segmentation)
+endif()
+if(ADASEG_BUILD_PCL_BENCHMARK AND PCL_FOUND)
+  add_executable(adaseg_pcl_benchmark bench/pcl_region_growing.cpp)
+  target_include_directories(adaseg_pcl_benchmark PRIVATE ${PCL_INCLUDE_DIRS})
+  target_link_libraries(adaseg_pcl_benchmark PRIVATE adaseg ${PCL_LIBRARIES})
+  message(STATUS "PCL ${PCL_VERSION} found: building adaseg_pcl_benchmark")
+elseif(ADASEG_BUILD_PCL_BENCHMARK)
+  message(STATUS "PCL not found: adaseg_pcl_benchmark (benchmark-only comparison) not built")
+endif()

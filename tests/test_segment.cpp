@@ -477,3 +477,17 @@ TEST(Segment, MinusOneOnlyForNonFiniteOrIsolatedSmallClusters) {
     for (Eigen::Index k = 0; k < sprinkle.rows(); ++k) EXPECT_GE(r.labels[n + 17 + k], 0) << "sprinkle " << k;
   }
 }
+
+TEST(Segment, RefusesNeighbourListsBeyondTheMemoryLimit) {
+  const LabelledPoints scene = primitives_scene(5000, 0, 2);
+  Params params = single_threaded();
+  params.max_neighbour_bytes = 100000;  // 5000 points x ~100 neighbours x 4 bytes is more
+  try {
+    segment(scene.points, params);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("neighbour lists would need"), std::string::npos) << e.what();
+  }
+  params.max_neighbour_bytes = 100 * 1000 * 1000;
+  EXPECT_NO_THROW(segment(scene.points, params));
+}

@@ -6,6 +6,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -82,6 +84,32 @@ void check_geometry(const Points& centred) {
     throw std::invalid_argument("all points lie on one line: normals are undefined");
 }
 
+// Estimates the size of the FDN lists from a sample of points and refuses, before any
+// allocation, a cloud whose lists would not fit.
+void check_neighbour_memory(const NeighbourIndex& index, double radius, std::size_t limit) {
+  if (limit == 0) {
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+    limit = pages > 0 && page > 0 ? static_cast<std::size_t>(pages) * static_cast<std::size_t>(page) / 2
+                                  : std::numeric_limits<std::size_t>::max();
+  }
+  const Points& points = index.points();
+  const std::size_t n = static_cast<std::size_t>(points.rows());
+  const std::size_t step = std::max<std::size_t>(1, n / 1000);
+  double sampled = 0, count = 0;
+  for (std::size_t i = 0; i < n; i += step, ++count)
+    sampled += static_cast<double>(index.count_within(points.row(static_cast<Eigen::Index>(i)).data(), radius));
+  const double bytes = sampled / count * static_cast<double>(n) * sizeof(std::uint32_t) * 1.1;
+  if (bytes > static_cast<double>(limit)) {
+    std::ostringstream message;
+    message.precision(3);
+    message << "the neighbour lists would need about " << bytes / (1 << 30) << " GiB (" << n
+            << " points, about " << sampled / count << " neighbours each at alpha " << radius
+            << "), more than the " << static_cast<double>(limit) / (1 << 30)
+            << " GiB allowed; thin the cloud (e.g. a voxel grid) or raise max_neighbour_bytes";
+    throw std::invalid_argument(message.str());
+  }
+}
+
 template <class Vector>
 Eigen::VectorXd to_input_order(const Vector& work_values, const Analysis::Work& work,
                                std::size_t point_count) {
@@ -146,6 +174,7 @@ Analysis analyse(const Points& points, const Params& params, const ProgressCallb
   analysis.radius = radius.radius;
 
   clock.begin("neighbours");
+  check_neighbour_memory(*work->index, radius.radius, params.max_neighbour_bytes);
   work->neighbourhoods = radius_neighbourhoods(*work->index, radius.radius, execution);
   analysis.mean_neighbours = work->neighbourhoods.mean_size();
 

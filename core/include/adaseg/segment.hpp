@@ -34,6 +34,9 @@ struct Params {
   std::optional<double> sigma = 0.003;
   double sigma_factor = 2.0;
   int threads = 0;  // 0: OpenMP's default
+  // The neighbour lists (4 bytes per neighbour pair) may use at most this much memory; a
+  // cloud that would need more is refused before the search. 0: half the physical memory.
+  std::size_t max_neighbour_bytes = 0;
 
   // Advanced options: the readings of the paper where it is ambiguous.
   NormalMethod normal_method = NormalMethod::Robust;
