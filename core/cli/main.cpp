@@ -56,15 +56,16 @@ options:
   --truth NAME             (evaluate) the per-point property holding the true parts
 
 advanced (the paper's ambiguous readings; defaults measured, see docs/algorithm.md):
-  --normals pca|robust|ceres        Eq. 8 solver (default robust)
+  --normals pca|robust|ceres        Eq. 8 solver, used with --relocation off (default pca)
   --residual-scale X                lambda = 1/(X alpha)^2 in Eqs. 8-9 (default 0.25)
   --reweighting welsch|stationary   robust solver's weights (default welsch)
-  --relocation off|on               noise relocation, Eq. 9 (default off)
+  --relocation off|on               noise relocation, Eq. 9; its plane fit gives the normals
+                                    (default on)
   --curvature-gain one|printed      G in Eq. 12 (default one)
   --connectivity mutual|own         reading of Sect. 4.2 (default mutual)
   --reference current|segment       normal compared with: current seed or segment's first
   --small-segments merge|unassign|keep   (default merge)
-  --min-segment X                   small = fewer than X mean neighbourhoods (default 3)
+  --min-segment X                   small = fewer than X mean neighbourhoods (default 2)
   --sigma-factor X                  with --sigma auto: X times the normal spread (default 2)
 )";
 

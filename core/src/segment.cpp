@@ -188,13 +188,13 @@ Analysis analyse(const Points& points, const Params& params, const ProgressCallb
   const Eigen::VectorXd score = seed_score(density, delta);
   work->seed_order = seed_order(score, rank);
 
-  clock.begin("normals");
-  execution.begin_part(0.0, 0.15);
+  clock.begin("moments");
   LocalMoments moments = local_moments(work->points, work->neighbourhoods, execution);
-  execution.begin_part(0.15, 0.95);
   const Points* curvature_points = &work->points;
   Relocation relocation;
   if (params.relocation == NoiseRelocation::On) {
+    // Eq. 9 gives both the moved points and their normals; the moments are taken again on
+    // the moved points for the curvature.
     clock.begin("relocation");
     execution.begin_part(0.0, 0.8);
     relocation = relocate_points(work->points, work->neighbourhoods, moments, radius.radius,
@@ -204,6 +204,8 @@ Analysis analyse(const Points& points, const Params& params, const ProgressCallb
     work->normals = relocation.normals;
     curvature_points = &relocation.positions;
   } else {
+    clock.begin("normals");
+    execution.begin_part(0.0, 0.95);
     work->normals = estimate_normals(work->points, work->neighbourhoods, moments, radius.radius,
                                      params.normal_method, params.robust_normals, execution);
   }

@@ -39,15 +39,16 @@ struct Params {
   std::size_t max_neighbour_bytes = 0;
 
   // Advanced options: the readings of the paper where it is ambiguous.
-  NormalMethod normal_method = NormalMethod::Robust;
+  // With relocation on, normals come from Eq. 9's plane fit and normal_method is not used.
+  NormalMethod normal_method = NormalMethod::Pca;
   RobustNormalParams robust_normals;
-  NoiseRelocation relocation = NoiseRelocation::Off;
+  NoiseRelocation relocation = NoiseRelocation::On;
   CurvatureGain curvature_gain = CurvatureGain::One;
   ConnectivityRule connectivity = ConnectivityRule::Mutual;
   NormalReference normal_reference = NormalReference::CurrentSeed;
   SmallSegmentPolicy small_segments = SmallSegmentPolicy::Merge;
   // Segments smaller than this many mean neighbourhoods (mean |FDN|) are small.
-  double min_segment_neighbourhoods = 3.0;
+  double min_segment_neighbourhoods = 2.0;
   // A small segment with no neighbour in another segment stays a segment when it has at least
   // this many mean neighbourhoods of points; smaller, it is noise (label -1).
   double min_isolated_neighbourhoods = 1.0;
