@@ -61,6 +61,9 @@ target_link_libraries(adaseg_sweep PRIVATE adaseg)
 # PCL's region growing timed on the same clouds: a benchmark-only comparison (scripts/benchmark
 # turns it on), never needed to build or test.
 if(ADASEG_BUILD_PCL_BENCHMARK)
+  # Debian's PCL config pulls in VTK, whose targets name MPI::MPI_C: find MPI first.
+  enable_language(C)
+  find_package(MPI QUIET COMPONENTS C)
   find_package(PCL 1.10 QUIET COMPONENTS common search features segmentation)
 endif()
 if(ADASEG_BUILD_PCL_BENCHMARK AND PCL_FOUND)
