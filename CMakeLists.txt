@@ -18,7 +18,26 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
 endif()
 
+option(ADASEG_BUILD_BENCHMARK "Build the benchmark executables of core/bench" ON)
+option(ADASEG_BUILD_PYTHON "Build the Python extensions adaseg._core and adaseg._io (pip install . sets it)" OFF)
+
 add_subdirectory(core)
+
+# Without the benchmark (the Python build), every executable of core/ but the command line
+# (which has its own option) is left out of the default build.
+if(NOT ADASEG_BUILD_BENCHMARK)
+  get_property(ADASEG_CORE_TARGETS DIRECTORY core PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(target IN LISTS ADASEG_CORE_TARGETS)
+    get_target_property(type ${target} TYPE)
+    if(type STREQUAL "EXECUTABLE" AND NOT target STREQUAL "adaseg_cli")
+      set_target_properties(${target} PROPERTIES EXCLUDE_FROM_ALL TRUE)
+    endif()
+  endforeach()
+endif()
+
+if(ADASEG_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(ADASEG_BUILD_TESTS)
   enable_testing()

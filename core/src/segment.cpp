@@ -100,7 +100,7 @@ Points rows_to_input_order(const Points& work_rows, const Analysis::Work& work,
 
 }  // namespace
 
-Analysis analyse(const Points& points, const Params& params, const ProgressCallback& progress) {
+Analysis analyse(const PointsView& points, const Params& params, const ProgressCallback& progress) {
   validate(params);
   Execution execution(params.threads, progress);
   Analysis analysis;
@@ -220,7 +220,7 @@ Result grow(const Analysis& analysis, const Params& params, const ProgressCallba
   return result;
 }
 
-Result segment(const Points& points, const Params& params, const ProgressCallback& progress) {
+Result segment(const PointsView& points, const Params& params, const ProgressCallback& progress) {
   return grow(analyse(points, params, progress), params, progress);
 }
 

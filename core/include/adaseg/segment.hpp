@@ -84,13 +84,17 @@ struct Result {
   std::vector<StageTiming> timings;  // analysis stages then growing
 };
 
+// The points segment() reads: an adaseg::Points, or any N x 3 block of doubles whose rows are
+// each contiguous (an Eigen::Map of a C-ordered NumPy float64 array, say), without a copy.
+using PointsView = Eigen::Ref<const Points>;
+
 // Throws std::invalid_argument for unusable points (too few finite ones, all identical, all
 // on one line), Cancelled when progress asked to stop.
-Analysis analyse(const Points& points, const Params& params = {},
+Analysis analyse(const PointsView& points, const Params& params = {},
                  const ProgressCallback& progress = {});
 Result grow(const Analysis& analysis, const Params& params,
             const ProgressCallback& progress = {});
-Result segment(const Points& points, const Params& params = {},
+Result segment(const PointsView& points, const Params& params = {},
                const ProgressCallback& progress = {});
 
 // Smallest number of finite points segment() accepts.
