@@ -68,7 +68,8 @@ def test_automatic_sigma(small_scene):
 
 
 def test_smaller_sigma_more_segments(small_scene):
-    a = adaseg.analyse(small_scene[0])
+    # As grown (small segments kept): merging small ones need not keep the order.
+    a = adaseg.analyse(small_scene[0], small_segments="keep")
     counts = [a.grow(s).n_segments for s in (0.0005, 0.003, 0.05, 1.0)]
     assert counts == sorted(counts, reverse=True)
 
