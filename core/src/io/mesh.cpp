@@ -6,6 +6,8 @@
 // errors; OpenMesh gives the vertices.
 #include "adaseg/io/read_point_cloud.hpp"
 
+#include "text.hpp"
+
 // OpenMesh's VectorT leaves its elements uninitialised by design, which GCC reports where its
 // property arrays are instantiated here; the vertices read are all set, so this is noise.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -15,7 +17,6 @@
 #include <OpenMesh/Core/System/omstream.hh>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -23,6 +24,8 @@
 #include <vector>
 
 namespace adaseg {
+
+using namespace io_text;
 
 namespace {
 
@@ -125,95 +128,11 @@ PointCloud import_vertices(const std::string& path, const char* format,
 
 // ----------------------------------------------------------------------------- text checks
 
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
-  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && is_space(line[i])) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && !is_space(line[i])) ++i;
-    if (i > start) out.push_back(line.substr(start, i - start));
-  }
-  return out;
-}
-
-std::string quoted(std::string_view text) {
-  std::string s(text.substr(0, 60));
-  for (char& c : s)
-    if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
-  return "'" + s + (text.size() > 60 ? "...'" : "'");
-}
-
-// Whether the bytes look like text: no control characters other than white space.
-bool looks_like_text(std::string_view text, std::size_t& bad_offset) {
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if ((c < 32 && c != '\n' && !is_space(text[i])) || c == 127) {
-      bad_offset = i;
-      return false;
-    }
-  }
-  return true;
-}
-
-// Lines numbered from 1, without "\n" or "\r\n".
-class Lines {
- public:
-  explicit Lines(std::string_view text) : text_(text) {}
-  bool next(std::string_view& line) {
-    if (pos_ >= text_.size()) return false;
-    const auto end = text_.find('\n', pos_);
-    const std::size_t stop = end == std::string_view::npos ? text_.size() : end;
-    line = text_.substr(pos_, stop - pos_);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    pos_ = end == std::string_view::npos ? text_.size() : end + 1;
-    ++number_;
-    return true;
-  }
-  // The next line with something on it.
-  bool next_nonblank(std::string_view& line) {
-    while (next(line))
-      if (!trim(line).empty()) return true;
-    return false;
-  }
-  std::size_t number() const { return number_; }
-  std::size_t remaining() const { return text_.size() - pos_; }
-
- private:
-  std::string_view text_;
-  std::size_t pos_ = 0;
-  std::size_t number_ = 0;
-};
-
-bool is_number(std::string_view token) {
-  double v;
-  return detail::parse_double(token, v);
-}
-
-bool parse_count(std::string_view token, std::uint64_t& value) {
-  const auto result = std::from_chars(token.data(), token.data() + token.size(), value);
-  return !token.empty() && result.ec == std::errc() && result.ptr == token.data() + token.size();
-}
-
-bool parse_index(std::string_view token, long long& value) {
-  const auto result = std::from_chars(token.data(), token.data() + token.size(), value);
-  return !token.empty() && result.ec == std::errc() && result.ptr == token.data() + token.size();
-}
-
 void require_text(const std::string& path, std::string_view text, const char* format) {
   std::size_t bad = 0;
   if (!looks_like_text(text, bad)) {
     const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(bad), '\n');
-    throw InputError(path + ": line " + std::to_string(line) + ": binary data; not an ASCII " +
-                     format + " file");
+    throw line_error(path, line, std::string("binary data; not an ASCII ") + format + " file");
   }
 }
 
@@ -227,8 +146,8 @@ struct OffHeader {
 
 // Checks an ASCII OFF file the way OpenMesh reads it; returns the vertex count.
 std::uint64_t check_off(const std::string& path, std::string_view text, OffHeader& header) {
-  auto fail = [&](std::size_t line, const std::string& what) -> InputError {
-    return InputError(path + ": line " + std::to_string(line) + ": " + what);
+  auto fail = [&](std::size_t line, const std::string& what) {
+    return line_error(path, line, what);
   };
   Lines lines(text);
   std::string_view line;
@@ -259,8 +178,8 @@ std::uint64_t check_off(const std::string& path, std::string_view text, OffHeade
   no_comment(line);
   const auto counts = split(line);
   std::uint64_t n_vertices = 0, n_faces = 0, n_edges = 0;
-  if (counts.size() != 3 || !parse_count(counts[0], n_vertices) ||
-      !parse_count(counts[1], n_faces) || !parse_count(counts[2], n_edges))
+  if (counts.size() != 3 || !parse_integer(counts[0], n_vertices) ||
+      !parse_integer(counts[1], n_faces) || !parse_integer(counts[2], n_edges))
     throw fail(lines.number(), "expected the counts 'vertices faces edges', found " + quoted(line));
   const std::size_t counts_line = lines.number();
   // OpenMesh counts in unsigned int and reserves memory for the declared counts: it is only
@@ -269,14 +188,17 @@ std::uint64_t check_off(const std::string& path, std::string_view text, OffHeade
     throw fail(counts_line, "the header declares " + std::to_string(n_vertices) + " vertices and " +
                                 std::to_string(n_faces) + " faces, more than OpenMesh can hold");
 
+  // The tokens of row `row` (from 0) of the `declared` vertices or faces.
+  auto next_row = [&](std::uint64_t declared, const char* what, std::uint64_t row) {
+    if (!lines.next_nonblank(line))
+      throw truncated_error(path, declared, what, row, lines.number());
+    no_comment(line);
+    return split(line);
+  };
+
   const std::size_t minimum = 3 + (header.normals ? 3 : 0) + (header.texcoords ? 2 : 0);
   for (std::uint64_t i = 0; i < n_vertices; ++i) {
-    if (!lines.next_nonblank(line))
-      throw InputError(path + ": truncated: the header declares " + std::to_string(n_vertices) +
-                       " vertices, but the file ends after " + std::to_string(i) + " (line " +
-                       std::to_string(lines.number()) + ")");
-    no_comment(line);
-    const auto tokens = split(line);
+    const auto tokens = next_row(n_vertices, "vertices", i);
     if (tokens.size() < minimum)
       throw fail(lines.number(), "vertex " + std::to_string(i) + ": " +
                                      std::to_string(tokens.size()) + " values, expected at least " +
@@ -287,14 +209,9 @@ std::uint64_t check_off(const std::string& path, std::string_view text, OffHeade
                                        " is not a number");
   }
   for (std::uint64_t f = 0; f < n_faces; ++f) {
-    if (!lines.next_nonblank(line))
-      throw InputError(path + ": truncated: the header declares " + std::to_string(n_faces) +
-                       " faces, but the file ends after " + std::to_string(f) + " (line " +
-                       std::to_string(lines.number()) + ")");
-    no_comment(line);
-    const auto tokens = split(line);
+    const auto tokens = next_row(n_faces, "faces", f);
     std::uint64_t corners = 0;
-    if (!parse_count(tokens[0], corners))
+    if (!parse_integer(tokens[0], corners))
       throw fail(lines.number(), "face " + std::to_string(f) + ": " + quoted(tokens[0]) +
                                      " is not a vertex count");
     if (tokens.size() < 1 + corners)
@@ -303,7 +220,7 @@ std::uint64_t check_off(const std::string& path, std::string_view text, OffHeade
                                      " given");
     for (std::size_t t = 1; t <= corners; ++t) {
       std::uint64_t index = 0;
-      if (!parse_count(tokens[t], index) || index >= n_vertices)
+      if (!parse_integer(tokens[t], index) || index >= n_vertices)
         throw fail(lines.number(), "face " + std::to_string(f) + ": " + quoted(tokens[t]) +
                                        " is not a vertex index below " + std::to_string(n_vertices));
     }
@@ -323,8 +240,8 @@ std::uint64_t check_off(const std::string& path, std::string_view text, OffHeade
 // Checks the 'v' and 'f' lines of an OBJ file; returns the vertex count.
 std::uint64_t check_obj(const std::string& path, std::string_view text) {
   require_text(path, text, "OBJ");
-  auto fail = [&](std::size_t line, const std::string& what) -> InputError {
-    return InputError(path + ": line " + std::to_string(line) + ": " + what);
+  auto fail = [&](std::size_t line, const std::string& what) {
+    return line_error(path, line, what);
   };
   Lines lines(text);
   std::string_view line;
@@ -352,7 +269,7 @@ std::uint64_t check_obj(const std::string& path, std::string_view text) {
       for (std::size_t t = 1; t < tokens.size(); ++t) {
         const auto slash = tokens[t].find('/');
         long long index = 0;
-        if (!parse_index(tokens[t].substr(0, slash), index) || index == 0 ||
+        if (!parse_integer(tokens[t].substr(0, slash), index) || index == 0 ||
             (index > 0 && static_cast<std::uint64_t>(index) > vertices) ||
             (index < 0 && static_cast<std::uint64_t>(-index) > vertices))
           throw fail(lines.number(), quoted(tokens[t]) + " does not refer to one of the " +
@@ -406,8 +323,8 @@ void check_binary_stl(const std::string& path, std::string_view text) {
 }
 
 void check_ascii_stl(const std::string& path, std::string_view text) {
-  auto fail = [&](std::size_t line, const std::string& what) -> InputError {
-    return InputError(path + ": line " + std::to_string(line) + ": " + what);
+  auto fail = [&](std::size_t line, const std::string& what) {
+    return line_error(path, line, what);
   };
   Lines lines(text);
   std::string_view line;
@@ -481,7 +398,7 @@ void check_ascii_stl(const std::string& path, std::string_view text) {
 
 bool starts_with_solid(std::string_view text) {
   const auto t = trim(text.substr(0, 512));
-  return t.substr(0, 5) == "solid" && (t.size() == 5 || is_space(t[5]) || t[5] == '\n');
+  return t.substr(0, 5) == "solid" && (t.size() == 5 || is_blank(t[5]) || t[5] == '\n');
 }
 
 }  // namespace

@@ -1,8 +1,9 @@
 // PCD (Point Cloud Library) reading: header versions 0.5 to 0.7, DATA ascii and binary.
 #include "adaseg/io/read_point_cloud.hpp"
 
+#include "text.hpp"
+
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -11,40 +12,9 @@
 
 namespace adaseg {
 
+using namespace io_text;
+
 namespace {
-
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
-
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && is_blank(line[i])) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && !is_blank(line[i])) ++i;
-    if (i > start) out.push_back(line.substr(start, i - start));
-  }
-  return out;
-}
-
-std::string quoted(std::string_view text) {
-  std::string s(text.substr(0, 60));
-  for (char& c : s)
-    if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
-  return "'" + s + (text.size() > 60 ? "...'" : "'");
-}
-
-bool parse_unsigned(std::string_view token, std::uint64_t& value) {
-  const auto result = std::from_chars(token.data(), token.data() + token.size(), value);
-  return result.ec == std::errc() && result.ptr == token.data() + token.size() && !token.empty();
-}
-
-bool host_is_little_endian() {
-  const std::uint16_t probe = 1;
-  unsigned char first;
-  std::memcpy(&first, &probe, 1);
-  return first == 1;
-}
 
 // One PCD field: TYPE letter and SIZE in bytes, COUNT values per point.
 struct Field {
@@ -133,8 +103,8 @@ ScalarType stored_type(char type, std::size_t size) {
 
 PointCloud read_pcd(const std::string& path) {
   const std::string text = detail::read_file_contents(path);
-  auto fail_line = [&](std::size_t line, const std::string& what) -> InputError {
-    return InputError(path + ": line " + std::to_string(line) + ": " + what);
+  auto fail_line = [&](std::size_t line, const std::string& what) {
+    return line_error(path, line, what);
   };
 
   // ---------------------------------------------------------------- header
@@ -144,34 +114,33 @@ PointCloud read_pcd(const std::string& path) {
   bool have_width = false, have_points = false, have_keyword = false;
   std::size_t points_line = 0;
   std::string data_kind;
-  std::size_t pos = 0, line_number = 0, data_line = 0;
-  while (pos < text.size()) {
-    const auto end = text.find('\n', pos);
-    const std::size_t stop = end == std::string::npos ? text.size() : end;
-    std::string_view line(text.data() + pos, stop - pos);
-    pos = end == std::string::npos ? text.size() : end + 1;
-    ++line_number;
+  std::size_t data_line = 0;
+  Lines lines(text);
+  std::string_view line;
+  while (lines.next(line)) {
+    const std::size_t line_number = lines.number();
     const auto tokens = split(line);
     if (tokens.empty() || tokens[0][0] == '#') continue;
     const std::string_view key = tokens[0];
     const std::vector<std::string_view> values(tokens.begin() + 1, tokens.end());
     auto one_count = [&](std::uint64_t& value) {
-      if (values.size() != 1 || !parse_unsigned(values[0], value))
+      if (values.size() != 1 || !parse_integer(values[0], value))
         throw fail_line(line_number, std::string(key) + " needs one non-negative integer");
+    };
+    // A per-field list, kept with its line for the messages about it.
+    auto keep_list = [&](std::vector<std::string_view>& list, std::size_t& list_line) {
+      list = values;
+      list_line = line_number;
     };
     if (key == "VERSION") {
     } else if (key == "FIELDS" || key == "COLUMNS") {
-      names = values;
-      names_line = line_number;
+      keep_list(names, names_line);
     } else if (key == "SIZE") {
-      sizes = values;
-      sizes_line = line_number;
+      keep_list(sizes, sizes_line);
     } else if (key == "TYPE") {
-      types = values;
-      types_line = line_number;
+      keep_list(types, types_line);
     } else if (key == "COUNT") {
-      counts = values;
-      counts_line = line_number;
+      keep_list(counts, counts_line);
     } else if (key == "WIDTH") {
       one_count(width);
       have_width = true;
@@ -182,10 +151,7 @@ PointCloud read_pcd(const std::string& path) {
       have_points = true;
       points_line = line_number;
     } else if (key == "VIEWPOINT") {
-      double v;
-      if (values.size() != 7 ||
-          !std::all_of(values.begin(), values.end(),
-                       [&v](std::string_view t) { return detail::parse_double(t, v); }))
+      if (values.size() != 7 || !std::all_of(values.begin(), values.end(), is_number))
         throw fail_line(line_number, "VIEWPOINT needs 7 numbers (tx ty tz qw qx qy qz)");
     } else if (key == "DATA") {
       if (values.size() != 1) throw fail_line(line_number, "expected 'DATA ascii' or 'DATA binary'");
@@ -204,9 +170,9 @@ PointCloud read_pcd(const std::string& path) {
   if (!have_keyword) throw InputError(path + ": not a PCD file (no header found)");
   if (data_kind.empty()) throw InputError(path + ": the PCD header has no DATA line");
   if (data_kind == "binary_compressed")
-    throw InputError(path + ": line " + std::to_string(data_line) +
-                     ": DATA binary_compressed is not supported; save the cloud as "
-                     "'binary' or 'ascii' PCD (e.g. with pcl_convert_pcd_ascii_binary) or as PLY");
+    throw fail_line(data_line, "DATA binary_compressed is not supported; save the cloud as "
+                               "'binary' or 'ascii' PCD (e.g. with pcl_convert_pcd_ascii_binary) "
+                               "or as PLY");
   if (data_kind != "ascii" && data_kind != "binary")
     throw fail_line(data_line, "unknown DATA encoding " + quoted(data_kind) +
                                    " (expected ascii or binary)");
@@ -229,10 +195,10 @@ PointCloud read_pcd(const std::string& path) {
     field.name = std::string(names[f]);
     field.padding = field.name == "_";
     std::uint64_t size = 0, count = 1;
-    if (!parse_unsigned(sizes[f], size) || (size != 1 && size != 2 && size != 4 && size != 8))
+    if (!parse_integer(sizes[f], size) || (size != 1 && size != 2 && size != 4 && size != 8))
       throw fail_line(sizes_line, "field '" + field.name + "' has an unsupported SIZE " +
                                       quoted(sizes[f]) + " (expected 1, 2, 4 or 8)");
-    if (counts_line && (!parse_unsigned(counts[f], count) || count == 0 || count > 100000))
+    if (counts_line && (!parse_integer(counts[f], count) || count == 0 || count > 100000))
       throw fail_line(counts_line,
                       "field '" + field.name + "' has an invalid COUNT " + quoted(counts[f]));
     if (types[f].size() != 1 || std::string_view("FIU").find(types[f][0]) == std::string_view::npos)
@@ -286,7 +252,7 @@ PointCloud read_pcd(const std::string& path) {
     values_per_point += field.count;
     record += field.count * field.size;
   }
-  const std::size_t data_size = text.size() - pos;
+  const std::size_t data_size = text.size() - lines.offset();
   // Binary records are fixed: refuse a count the data cannot hold before allocating for it.
   // (ASCII columns grow with the rows actually read.)
   if (data_kind == "binary" && points > data_size / record)
@@ -321,7 +287,7 @@ PointCloud read_pcd(const std::string& path) {
 
   if (data_kind == "binary") {
     for (auto& column : columns) column.resize(n);
-    const auto* data = reinterpret_cast<const unsigned char*>(text.data()) + pos;
+    const auto* data = reinterpret_cast<const unsigned char*>(text.data()) + lines.offset();
     for (std::size_t i = 0; i < n; ++i) {
       const unsigned char* p = data + i * record;
       for (std::size_t f = 0; f < fields.size(); ++f)
@@ -333,12 +299,8 @@ PointCloud read_pcd(const std::string& path) {
     // Never by the declared count alone: a row takes at least two bytes.
     for (auto& column : columns) column.reserve(std::min({n, cap, data_size / 2}));
     std::size_t i = 0;
-    while (pos < text.size()) {
-      const auto end = text.find('\n', pos);
-      const std::size_t stop = end == std::string::npos ? text.size() : end;
-      std::string_view line(text.data() + pos, stop - pos);
-      pos = end == std::string::npos ? text.size() : end + 1;
-      ++line_number;
+    while (lines.next(line)) {
+      const std::size_t line_number = lines.number();
       const auto tokens = split(line);
       if (tokens.empty()) continue;
       if (i == n)
@@ -362,9 +324,7 @@ PointCloud read_pcd(const std::string& path) {
       ++i;
     }
     if (i < n)
-      throw InputError(path + ": truncated: the header declares " + std::to_string(n) +
-                       " points, but the file ends after " + std::to_string(i) + " (line " +
-                       std::to_string(line_number) + ")");
+      throw truncated_error(path, n, "points", i, lines.number());
   }
 
   // ---------------------------------------------------------------- assemble

@@ -2,6 +2,8 @@
 #include "adaseg/io/atomic_file.hpp"
 #include "adaseg/io/read_point_cloud.hpp"
 
+#include "text.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -13,6 +15,8 @@
 #include <vector>
 
 namespace adaseg {
+
+using namespace io_text;
 
 namespace {
 
@@ -101,13 +105,6 @@ bool fit_to_type(ScalarType type, double& value) {
   return std::isfinite(value) && value == std::floor(value) && value >= low && value <= high;
 }
 
-bool host_is_little_endian() {
-  const std::uint16_t probe = 1;
-  unsigned char first;
-  std::memcpy(&first, &probe, 1);
-  return first == 1;
-}
-
 template <typename T>
 double load_as(const unsigned char* bytes) {
   T value;
@@ -136,75 +133,6 @@ double load_scalar(ScalarType type, const unsigned char* p, bool swap) {
   return 0.0;
 }
 
-// ----------------------------------------------------------------------------- text helpers
-
-// Lines of a text, numbered from first_line, without their "\n" or "\r\n".
-class Lines {
- public:
-  Lines(std::string_view text, std::size_t offset, std::size_t first_line)
-      : text_(text), pos_(offset), number_(first_line - 1) {}
-  bool next(std::string_view& line) {
-    if (pos_ >= text_.size()) return false;
-    const auto end = text_.find('\n', pos_);
-    const std::size_t stop = end == std::string_view::npos ? text_.size() : end;
-    line = text_.substr(pos_, stop - pos_);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    pos_ = end == std::string_view::npos ? text_.size() : end + 1;
-    ++number_;
-    return true;
-  }
-  std::size_t number() const { return number_; }  // of the line last returned
-  std::size_t offset() const { return pos_; }      // just after the line last returned
-
- private:
-  std::string_view text_;
-  std::size_t pos_;
-  std::size_t number_;
-};
-
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
-
-// Whitespace-separated tokens of one line, taken one at a time.
-class Tokens {
- public:
-  explicit Tokens(std::string_view line) : line_(line) {}
-  bool next(std::string_view& token) {
-    while (pos_ < line_.size() && is_blank(line_[pos_])) ++pos_;
-    if (pos_ >= line_.size()) return false;
-    const std::size_t start = pos_;
-    while (pos_ < line_.size() && !is_blank(line_[pos_])) ++pos_;
-    token = line_.substr(start, pos_ - start);
-    return true;
-  }
-  bool at_end() {
-    while (pos_ < line_.size() && is_blank(line_[pos_])) ++pos_;
-    return pos_ >= line_.size();
-  }
-
- private:
-  std::string_view line_;
-  std::size_t pos_ = 0;
-};
-
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> out;
-  Tokens tokens(line);
-  std::string_view t;
-  while (tokens.next(t)) out.push_back(t);
-  return out;
-}
-
-bool is_blank_line(std::string_view line) {
-  return std::all_of(line.begin(), line.end(), is_blank);
-}
-
-std::string quoted(std::string_view text) {
-  std::string s(text.substr(0, 60));
-  for (char& c : s)
-    if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
-  return "'" + s + (text.size() > 60 ? "...'" : "'");
-}
-
 // ----------------------------------------------------------------------------- header
 
 enum class Format { Ascii, BinaryLittleEndian, BinaryBigEndian };
@@ -231,10 +159,10 @@ struct Header {
 };
 
 Header parse_header(const std::string& path, std::string_view text) {
-  auto fail = [&](std::size_t line, const std::string& what) -> InputError {
-    return InputError(path + ": line " + std::to_string(line) + ": " + what);
+  auto fail = [&](std::size_t line, const std::string& what) {
+    return line_error(path, line, what);
   };
-  Lines lines(text, 0, 1);
+  Lines lines(text);
   std::string_view line;
   lines.next(line);
   while (!line.empty() && is_blank(line.back())) line.remove_suffix(1);
@@ -275,9 +203,7 @@ Header parse_header(const std::string& path, std::string_view text) {
       element.name = std::string(tokens[1]);
       element.line = n;
       const auto count = tokens[2];
-      const auto result =
-          std::from_chars(count.data(), count.data() + count.size(), element.count);
-      if (result.ec != std::errc() || result.ptr != count.data() + count.size())
+      if (!parse_integer(count, element.count))
         throw fail(n, "element '" + element.name + "' has an invalid count " + quoted(count));
       for (const auto& other : header.elements)
         if (other.name == element.name) throw fail(n, "a second '" + element.name + "' element");
@@ -354,11 +280,6 @@ void read_ascii(const std::string& path, std::string_view text, const Header& he
                 VertexColumns& vertex) {
   Lines lines(text, header.data_offset, header.data_first_line);
   std::string_view line;
-  auto next_data_line = [&]() {
-    while (lines.next(line))
-      if (!is_blank_line(line)) return true;
-    return false;
-  };
   const std::size_t reserve_cap = std::size_t{1} << 20;  // grow beyond this only as rows arrive
 
   for (std::size_t e = 0; e < header.elements.size(); ++e) {
@@ -372,15 +293,14 @@ void read_ascii(const std::string& path, std::string_view text, const Header& he
       for (auto& column : vertex.columns) column.reserve(static_cast<std::size_t>(rows));
     }
     for (std::uint64_t i = 0; i < element.count; ++i) {
-      if (!next_data_line())
+      if (!lines.next_nonblank(line))
         throw InputError(path + ": truncated: the header declares " +
                          std::to_string(element.count) + " '" + element.name +
                          "' elements, but the file ends after " + std::to_string(i) +
                          " of them (line " + std::to_string(lines.number()) + ")");
       const std::size_t n = lines.number();
       auto fail = [&](const std::string& what) -> InputError {
-        return InputError(path + ": line " + std::to_string(n) + ": " + element.name + " " +
-                          std::to_string(i) + ": " + what);
+        return line_error(path, n, element.name + " " + std::to_string(i) + ": " + what);
       };
       Tokens tokens(line);
       std::string_view token;
@@ -411,9 +331,8 @@ void read_ascii(const std::string& path, std::string_view text, const Header& he
       if (!tokens.at_end()) throw fail("more values than the header's properties");
     }
   }
-  if (next_data_line())
-    throw InputError(path + ": line " + std::to_string(lines.number()) +
-                     ": more data than the header declares");
+  if (lines.next_nonblank(line))
+    throw line_error(path, lines.number(), "more data than the header declares");
 }
 
 // ----------------------------------------------------------------------------- binary data
@@ -503,8 +422,8 @@ PointCloud read_ply(const std::string& path) {
       vertex.column_of_property.push_back(-1);
       for (int a = 0; a < 3; ++a)
         if (property.name == axis_names[a])
-          throw InputError(path + ": line " + std::to_string(element.line) + ": vertex property '" +
-                           property.name + "' is a list, not a coordinate");
+          throw line_error(path, element.line,
+                           "vertex property '" + property.name + "' is a list, not a coordinate");
       continue;
     }
     for (int a = 0; a < 3; ++a)
@@ -514,8 +433,8 @@ PointCloud read_ply(const std::string& path) {
   }
   for (int a = 0; a < 3; ++a)
     if (axis_property[a] < 0)
-      throw InputError(path + ": line " + std::to_string(element.line) +
-                       ": the vertex element has no '" + axis_names[a] + "' property");
+      throw line_error(path, element.line,
+                       std::string("the vertex element has no '") + axis_names[a] + "' property");
 
   if (header.format == Format::Ascii) {
     read_ascii(path, text, header, vertex);

@@ -2,21 +2,17 @@
 // whitespace or commas, '#' comments, an optional header line of column names.
 #include "adaseg/io/read_point_cloud.hpp"
 
+#include "text.hpp"
+
 #include <cctype>
 #include <string_view>
 #include <vector>
 
 namespace adaseg {
 
+using namespace io_text;
+
 namespace {
-
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
-  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
-  return s;
-}
 
 std::string_view unquote(std::string_view s) {
   if (s.size() >= 2 && s.front() == '"' && s.back() == '"') return s.substr(1, s.size() - 2);
@@ -38,22 +34,12 @@ std::vector<std::string_view> fields_of(std::string_view line) {
     }
     return out;
   }
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && is_space(line[i])) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && !is_space(line[i])) ++i;
-    if (i > start) out.push_back(unquote(line.substr(start, i - start)));
-  }
+  for (const auto token : split(line)) out.push_back(unquote(token));
   return out;
 }
 
-std::string quoted(std::string_view text) {
-  std::string s(text.substr(0, 60));
-  for (char& c : s)
-    if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) == 127) c = '?';
-  return "'" + s + (text.size() > 60 ? "...'" : "'");
-}
+// Columns may hold UTF-8 (names above all): messages keep its bytes.
+std::string quoted_utf8(std::string_view text) { return quoted(text, /*keep_non_ascii=*/true); }
 
 std::string lower(std::string_view s) {
   std::string out(s);
@@ -65,8 +51,8 @@ std::string lower(std::string_view s) {
 
 PointCloud read_xyz(const std::string& path) {
   const std::string text = detail::read_file_contents(path);
-  auto fail = [&](std::size_t line, const std::string& what) -> InputError {
-    return InputError(path + ": line " + std::to_string(line) + ": " + what);
+  auto fail = [&](std::size_t line, const std::string& what) {
+    return line_error(path, line, what);
   };
 
   std::vector<std::string> names;            // per column, from the header if there is one
@@ -75,20 +61,16 @@ PointCloud read_xyz(const std::string& path) {
   std::vector<std::vector<double>> columns;  // per column, per point
   std::size_t rows = 0;
 
-  std::size_t pos = 0, number = 0;
-  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) pos = 3;  // UTF-8 byte order mark
-  while (pos < text.size()) {
-    const auto end = text.find('\n', pos);
-    const std::size_t stop = end == std::string::npos ? text.size() : end;
-    const std::string_view raw(text.data() + pos, stop - pos);
-    pos = end == std::string::npos ? text.size() : end + 1;
-    ++number;
-    for (std::size_t k = 0; k < raw.size(); ++k) {
-      const auto c = static_cast<unsigned char>(raw[k]);
-      if ((c < 32 && !is_space(raw[k])) || c == 127)
-        throw fail(number, "binary data (byte " + std::to_string(c) + " in column " +
-                               std::to_string(k + 1) + "), not a text point file");
-    }
+  const bool bom = text.compare(0, 3, "\xEF\xBB\xBF") == 0;  // UTF-8 byte order mark
+  Lines lines(text, bom ? 3 : 0);
+  std::string_view raw;
+  while (lines.next(raw)) {
+    const std::size_t number = lines.number();
+    std::size_t k = 0;
+    if (!looks_like_text(raw, k))
+      throw fail(number, "binary data (byte " +
+                             std::to_string(static_cast<unsigned char>(raw[k])) + " in column " +
+                             std::to_string(k + 1) + "), not a text point file");
     const std::string_view line = trim(raw);
     if (line.empty() || line.front() == '#') continue;
     const auto fields = fields_of(line);
@@ -106,7 +88,7 @@ PointCloud read_xyz(const std::string& path) {
             throw fail(number, "header column " + std::to_string(c + 1) + " has no name");
           for (const auto& other : names)
             if (other == fields[c])
-              throw fail(number, "two columns named " + quoted(fields[c]));
+              throw fail(number, "two columns named " + quoted_utf8(fields[c]));
           names.emplace_back(fields[c]);
         }
         columns.resize(names.size());
@@ -129,7 +111,7 @@ PointCloud read_xyz(const std::string& path) {
       double value = 0;
       if (fields[c].empty()) throw fail(number, "column " + std::to_string(c + 1) + " is empty");
       if (!detail::parse_double(fields[c], value))
-        throw fail(number, "column " + std::to_string(c + 1) + ": " + quoted(fields[c]) +
+        throw fail(number, "column " + std::to_string(c + 1) + ": " + quoted_utf8(fields[c]) +
                                " is not a number");
       columns[c].push_back(value);
     }
