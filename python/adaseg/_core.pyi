@@ -34,12 +34,15 @@ class Params:
     residual_scale: float  # robust_normals.residual_scale
     robust_max_iterations: int  # robust_normals.max_iterations
     robust_tolerance: float  # robust_normals.tolerance
+    reweighting: str  # robust_normals.reweighting: 'welsch' or 'stationary'
     relocation: str
     curvature_gain: str
     connectivity: str
     normal_reference: str
     small_segments: str
     min_segment_neighbourhoods: float
+    min_isolated_neighbourhoods: float
+    max_neighbour_bytes: int
     normal_weight_width: float  # radius.normal_weight_width, on the 1 - |cos| scale
     radius_max_iterations: int  # radius.max_iterations
     min_neighbours: int  # radius.min_neighbours

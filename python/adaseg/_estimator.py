@@ -28,9 +28,11 @@ class SelfAdaptiveSegmentation:
     progress : None, True or callable(stage, fraction)
         As for :func:`adaseg.segment`.
     sigma_factor, normal_method, residual_scale, robust_max_iterations, robust_tolerance,
-    relocation, curvature_gain, connectivity, normal_reference, small_segments,
-    min_segment_neighbourhoods, normal_weight_width, radius_max_iterations, min_neighbours
-        The advanced options of :func:`adaseg.segment`, with the core's defaults.
+    reweighting, relocation, curvature_gain, connectivity, normal_reference, small_segments,
+    min_segment_neighbourhoods, min_isolated_neighbourhoods, normal_weight_width,
+    radius_max_iterations, min_neighbours
+        The advanced options of :func:`adaseg.segment`; None (the default) keeps the core's
+        measured default (see ``adaseg.Params()``).
 
     Attributes
     ----------
@@ -49,14 +51,17 @@ class SelfAdaptiveSegmentation:
     """
 
     def __init__(self, sigma: Any = DEFAULT_SIGMA, *, threads: Optional[int] = None,
-                 progress: Any = None, sigma_factor: float = 2.0, normal_method: str = "robust",
-                 residual_scale: float = 0.25, robust_max_iterations: int = 8,
-                 robust_tolerance: float = 1e-7, relocation: str = "off",
-                 curvature_gain: str = "one", connectivity: str = "mutual",
-                 normal_reference: str = "current", small_segments: str = "merge",
-                 min_segment_neighbourhoods: float = 3.0,
-                 normal_weight_width: float = 0.06030737921409157,
-                 radius_max_iterations: int = 50, min_neighbours: int = 8) -> None:
+                 progress: Any = None, sigma_factor: Optional[float] = None,
+                 normal_method: Optional[str] = None, residual_scale: Optional[float] = None,
+                 robust_max_iterations: Optional[int] = None, robust_tolerance: Optional[float] = None,
+                 reweighting: Optional[str] = None, relocation: Any = None,
+                 curvature_gain: Optional[str] = None, connectivity: Optional[str] = None,
+                 normal_reference: Optional[str] = None, small_segments: Optional[str] = None,
+                 min_segment_neighbourhoods: Optional[float] = None,
+                 min_isolated_neighbourhoods: Optional[float] = None,
+                 normal_weight_width: Optional[float] = None,
+                 radius_max_iterations: Optional[int] = None,
+                 min_neighbours: Optional[int] = None) -> None:
         self.sigma = sigma
         self.threads = threads
         self.progress = progress
@@ -65,12 +70,14 @@ class SelfAdaptiveSegmentation:
         self.residual_scale = residual_scale
         self.robust_max_iterations = robust_max_iterations
         self.robust_tolerance = robust_tolerance
+        self.reweighting = reweighting
         self.relocation = relocation
         self.curvature_gain = curvature_gain
         self.connectivity = connectivity
         self.normal_reference = normal_reference
         self.small_segments = small_segments
         self.min_segment_neighbourhoods = min_segment_neighbourhoods
+        self.min_isolated_neighbourhoods = min_isolated_neighbourhoods
         self.normal_weight_width = normal_weight_width
         self.radius_max_iterations = radius_max_iterations
         self.min_neighbours = min_neighbours
@@ -101,7 +108,8 @@ class SelfAdaptiveSegmentation:
         sigma = options.pop("sigma")
         threads = options.pop("threads")
         progress = options.pop("progress")
-        result = segment(X, sigma, threads=threads, progress=progress, **options)
+        advanced = {name: value for name, value in options.items() if value is not None}
+        result = segment(X, sigma, threads=threads, progress=progress, **advanced)
         self.result_: Segmentation = result
         self.labels_: np.ndarray = result.labels
         self.n_segments_: int = result.n_segments

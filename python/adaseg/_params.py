@@ -9,31 +9,35 @@ from typing import Any, Dict, Mapping, Optional, Union
 from . import _core
 
 #: The core's default normal threshold (``Params.sigma``).
-DEFAULT_SIGMA: float = 0.003
+DEFAULT_SIGMA: float = _core.Params().sigma
 
 SigmaLike = Union[float, str, None]
 
 # Advanced options, the flat Python names of the fields of adaseg::Params (see segment.hpp):
 # name -> (kind, what it is). Enumerations take the command line's words.
 ADVANCED: Dict[str, tuple] = {
-    "sigma_factor": ("real", "with sigma=None/'auto': sigma = sigma_factor x the normal spread (default 2)"),
-    "normal_method": ("choice", "Eq. 8 solver: 'pca', 'robust' (default) or 'ceres'"),
-    "residual_scale": ("real", "lambda = 1 / (residual_scale * alpha)^2 in Eqs. 8-9 (default 0.25)"),
-    "robust_max_iterations": ("int", "iterations of the robust normal (default 8)"),
-    "robust_tolerance": ("real", "robust normal stops once 1 - |n_new . n_old| < this (default 1e-7)"),
-    "relocation": ("choice", "noise relocation, Eq. 9: 'off' (default) or 'on' (True/False too)"),
-    "curvature_gain": ("choice", "G in Eq. 12: 'one' (default) or 'printed'"),
-    "connectivity": ("choice", "reading of Sect. 4.2: 'mutual' (default) or 'own'"),
-    "normal_reference": ("choice", "normal compared with: 'current' seed (default) or the 'segment' seed"),
-    "small_segments": ("choice", "'merge' (default), 'unassign' (label -1) or 'keep'"),
-    "min_segment_neighbourhoods": ("real", "small = fewer points than this many mean neighbourhoods (default 3)"),
-    "normal_weight_width": ("real", "width of phi in Eq. 3 on the 1 - |cos| scale (default 1 - cos 20 deg)"),
-    "radius_max_iterations": ("int", "iterations of Eq. 3 (default 50)"),
-    "min_neighbours": ("int", "alpha is doubled until the median point has this many neighbours (default 8)"),
+    "sigma_factor": ("real", "with sigma=None/'auto': sigma = sigma_factor x the normal spread"),
+    "normal_method": ("choice", "Eq. 8 solver, used with relocation 'off': 'pca', 'robust' or 'ceres'"),
+    "residual_scale": ("real", "lambda = 1 / (residual_scale * alpha)^2 in Eqs. 8-9"),
+    "robust_max_iterations": ("int", "iterations of the reweighted fits (Eqs. 8-9)"),
+    "robust_tolerance": ("real", "the reweighted fits stop once 1 - |n_new . n_old| < this"),
+    "reweighting": ("choice", "weights of the reweighted fit: 'welsch' or 'stationary' (Eq. 8's gradient)"),
+    "relocation": ("choice", "noise relocation, Eq. 9, whose plane fit gives the normals: 'on' or 'off' (True/False too)"),
+    "curvature_gain": ("choice", "G in Eq. 12: 'one' or 'printed'"),
+    "connectivity": ("choice", "reading of Sect. 4.2: 'mutual' or 'own'"),
+    "normal_reference": ("choice", "normal compared with: 'current' seed or the 'segment' seed"),
+    "small_segments": ("choice", "'merge', 'unassign' (label -1) or 'keep'"),
+    "min_segment_neighbourhoods": ("real", "small = fewer points than this many mean neighbourhoods"),
+    "min_isolated_neighbourhoods": ("real", "a small isolated segment stays with at least this many mean neighbourhoods"),
+    "max_neighbour_bytes": ("int", "memory the neighbour lists may use (0: half the RAM)"),
+    "normal_weight_width": ("real", "width of phi in Eq. 3 on the 1 - |cos| scale"),
+    "radius_max_iterations": ("int", "iterations of Eq. 3"),
+    "min_neighbours": ("int", "alpha is doubled until the median point has this many neighbours"),
 }
 
 #: Options that only Algorithm 2 (adaseg::grow) reads; the rest are fixed by the analysis.
-GROWING = frozenset({"sigma_factor", "normal_reference", "small_segments", "min_segment_neighbourhoods"})
+GROWING = frozenset({"sigma_factor", "normal_reference", "small_segments", "min_segment_neighbourhoods",
+                     "min_isolated_neighbourhoods"})
 
 _INT32_MAX = 2**31 - 1
 
@@ -75,9 +79,10 @@ def _option_value(name: str, value: Any) -> Any:
         if isinstance(value, bool) or not isinstance(value, numbers.Integral):
             raise TypeError(f"{name} must be a whole number; got {value!r}")
         value = int(value)
-        lowest = 0 if name == "min_neighbours" else -_INT32_MAX - 1
-        if not lowest <= value <= _INT32_MAX:
-            raise ValueError(f"{name} must be a whole number in [{lowest}, {_INT32_MAX}]; got {value}")
+        lowest = 0 if name in ("min_neighbours", "max_neighbour_bytes") else -_INT32_MAX - 1
+        highest = 2**63 - 1 if name == "max_neighbour_bytes" else _INT32_MAX
+        if not lowest <= value <= highest:
+            raise ValueError(f"{name} must be a whole number in [{lowest}, {highest}]; got {value}")
         return value
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise TypeError(f"{name} must be a number; got {value!r}")

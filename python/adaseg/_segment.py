@@ -165,11 +165,12 @@ def segment(points: Any, sigma: Any = DEFAULT_SIGMA, *, threads: Optional[int] =
         raises KeyboardInterrupt.
     **advanced
         The paper's ambiguous readings, as adaseg::Params: normal_method ("pca", "robust",
-        "ceres"), residual_scale, robust_max_iterations, robust_tolerance, relocation ("off",
-        "on"), curvature_gain ("one", "printed"), connectivity ("mutual", "own"),
+        "ceres"), residual_scale, robust_max_iterations, robust_tolerance, reweighting
+        ("welsch", "stationary"), relocation ("on", "off"), curvature_gain ("one", "printed"), connectivity ("mutual", "own"),
         normal_reference ("current", "segment"), small_segments ("merge", "unassign",
-        "keep"), min_segment_neighbourhoods, sigma_factor, normal_weight_width,
-        radius_max_iterations, min_neighbours. Defaults are the core's (docs/algorithm.md).
+        "keep"), min_segment_neighbourhoods, min_isolated_neighbourhoods,
+        max_neighbour_bytes, sigma_factor, normal_weight_width, radius_max_iterations,
+        min_neighbours. Defaults are the core's (docs/algorithm.md).
 
     Input normals are not supported: the core estimates its own (Eq. 8).
 

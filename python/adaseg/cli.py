@@ -84,26 +84,28 @@ def _add_segment_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--ascii", action="store_true", help="write ASCII PLY (default: binary)")
     p.add_argument("-f", "--force", action="store_true", help="overwrite existing output files")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
-    a = p.add_argument_group("advanced (the paper's ambiguous readings; see docs/algorithm.md)")
-    a.add_argument("--normals", choices=_core.CHOICES["normal_method"], default="robust",
-                   help="Eq. 8 solver (default robust)")
-    a.add_argument("--residual-scale", type=_number, default=0.25, metavar="X",
-                   help="lambda = 1/(X alpha)^2 in Eqs. 8-9 (default 0.25)")
-    a.add_argument("--relocation", choices=_core.CHOICES["relocation"], default="off",
-                   help="noise relocation, Eq. 9 (default off)")
-    a.add_argument("--curvature-gain", choices=_core.CHOICES["curvature_gain"], default="one",
-                   help="G in Eq. 12 (default one)")
-    a.add_argument("--connectivity", choices=_core.CHOICES["connectivity"], default="mutual",
-                   help="reading of Sect. 4.2 (default mutual)")
-    a.add_argument("--reference", choices=_core.CHOICES["normal_reference"], default="current",
-                   help="normal compared with: current seed or segment's first")
-    a.add_argument("--small-segments", choices=_core.CHOICES["small_segments"], default="merge",
-                   help="(default merge)")
-    a.add_argument("--min-segment", type=_number, default=3.0, metavar="X",
-                   help="small = fewer than X mean neighbourhoods (default 3)")
-    a.add_argument("--sigma-factor", type=_number, default=2.0, metavar="X",
-                   help="with --sigma auto: X times the normal spread (default 2)")
-
+    a = p.add_argument_group("advanced (the paper's ambiguous readings; defaults measured, see docs/algorithm.md)")
+    d = _core.Params()  # every default is the core's own
+    a.add_argument("--normals", choices=_core.CHOICES["normal_method"], default=d.normal_method,
+                   help=f"Eq. 8 solver, used with --relocation off (default {d.normal_method})")
+    a.add_argument("--residual-scale", type=_number, default=d.residual_scale, metavar="X",
+                   help=f"lambda = 1/(X alpha)^2 in Eqs. 8-9 (default {d.residual_scale:g})")
+    a.add_argument("--reweighting", choices=_core.CHOICES["reweighting"], default=d.reweighting,
+                   help=f"robust solver's weights (default {d.reweighting})")
+    a.add_argument("--relocation", choices=_core.CHOICES["relocation"], default=d.relocation,
+                   help=f"noise relocation, Eq. 9; its plane fit gives the normals (default {d.relocation})")
+    a.add_argument("--curvature-gain", choices=_core.CHOICES["curvature_gain"], default=d.curvature_gain,
+                   help=f"G in Eq. 12 (default {d.curvature_gain})")
+    a.add_argument("--connectivity", choices=_core.CHOICES["connectivity"], default=d.connectivity,
+                   help=f"reading of Sect. 4.2 (default {d.connectivity})")
+    a.add_argument("--reference", choices=_core.CHOICES["normal_reference"], default=d.normal_reference,
+                   help=f"normal compared with: current seed or segment's first (default {d.normal_reference})")
+    a.add_argument("--small-segments", choices=_core.CHOICES["small_segments"], default=d.small_segments,
+                   help=f"(default {d.small_segments})")
+    a.add_argument("--min-segment", type=_number, default=d.min_segment_neighbourhoods, metavar="X",
+                   help=f"small = fewer than X mean neighbourhoods (default {d.min_segment_neighbourhoods:g})")
+    a.add_argument("--sigma-factor", type=_number, default=d.sigma_factor, metavar="X",
+                   help=f"with --sigma auto: X times the normal spread (default {d.sigma_factor:g})")
 
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="adaseg", description=DESCRIPTION,
@@ -136,6 +138,7 @@ def build_parser() -> argparse.ArgumentParser:
 def _options(args: argparse.Namespace) -> Dict[str, Any]:
     return {
         "normal_method": args.normals, "residual_scale": args.residual_scale,
+        "reweighting": args.reweighting,
         "relocation": args.relocation, "curvature_gain": args.curvature_gain,
         "connectivity": args.connectivity, "normal_reference": args.reference,
         "small_segments": args.small_segments, "min_segment_neighbourhoods": args.min_segment,

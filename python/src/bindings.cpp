@@ -38,6 +38,8 @@ using Words = std::array<std::pair<const char*, Enum>, K>;
 const Words<adaseg::NormalMethod, 3> normal_methods{{{"pca", adaseg::NormalMethod::Pca},
                                                      {"robust", adaseg::NormalMethod::Robust},
                                                      {"ceres", adaseg::NormalMethod::Ceres}}};
+const Words<adaseg::Reweighting, 2> reweightings{{{"welsch", adaseg::Reweighting::Welsch},
+                                                  {"stationary", adaseg::Reweighting::Stationary}}};
 const Words<adaseg::NoiseRelocation, 2> relocations{{{"off", adaseg::NoiseRelocation::Off},
                                                      {"on", adaseg::NoiseRelocation::On}}};
 const Words<adaseg::CurvatureGain, 2> curvature_gains{{{"one", adaseg::CurvatureGain::One},
@@ -88,12 +90,15 @@ std::string params_repr(const adaseg::Params& p) {
       << "', residual_scale=" << number(p.robust_normals.residual_scale)
       << ", robust_max_iterations=" << p.robust_normals.max_iterations
       << ", robust_tolerance=" << number(p.robust_normals.tolerance)
+      << ", reweighting='" << word_of(p.robust_normals.reweighting, reweightings) << "'"
       << ", relocation='" << word_of(p.relocation, relocations)
       << "', curvature_gain='" << word_of(p.curvature_gain, curvature_gains)
       << "', connectivity='" << word_of(p.connectivity, connectivity_rules)
       << "', normal_reference='" << word_of(p.normal_reference, normal_references)
       << "', small_segments='" << word_of(p.small_segments, small_segment_policies)
       << "', min_segment_neighbourhoods=" << number(p.min_segment_neighbourhoods)
+      << ", min_isolated_neighbourhoods=" << number(p.min_isolated_neighbourhoods)
+      << ", max_neighbour_bytes=" << p.max_neighbour_bytes
       << ", normal_weight_width=" << number(p.radius.normal_weight_width)
       << ", radius_max_iterations=" << p.radius.max_iterations
       << ", min_neighbours=" << p.radius.min_neighbours << ")";
@@ -303,6 +308,12 @@ PYBIND11_MODULE(_core, m) {
           "robust_tolerance", [](const adaseg::Params& p) { return p.robust_normals.tolerance; },
           [](adaseg::Params& p, double v) { p.robust_normals.tolerance = v; })
       .def_property(
+          "reweighting",
+          [](const adaseg::Params& p) { return word_of(p.robust_normals.reweighting, reweightings); },
+          [](adaseg::Params& p, const std::string& w) {
+            p.robust_normals.reweighting = parse_word("reweighting", w, reweightings);
+          })
+      .def_property(
           "relocation", [](const adaseg::Params& p) { return word_of(p.relocation, relocations); },
           [](adaseg::Params& p, const std::string& w) { p.relocation = parse_word("relocation", w, relocations); })
       .def_property(
@@ -328,6 +339,8 @@ PYBIND11_MODULE(_core, m) {
             p.small_segments = parse_word("small_segments", w, small_segment_policies);
           })
       .def_readwrite("min_segment_neighbourhoods", &adaseg::Params::min_segment_neighbourhoods)
+      .def_readwrite("min_isolated_neighbourhoods", &adaseg::Params::min_isolated_neighbourhoods)
+      .def_readwrite("max_neighbour_bytes", &adaseg::Params::max_neighbour_bytes)
       .def_property(
           "normal_weight_width", [](const adaseg::Params& p) { return p.radius.normal_weight_width; },
           [](adaseg::Params& p, double v) { p.radius.normal_weight_width = v; })
@@ -342,7 +355,8 @@ PYBIND11_MODULE(_core, m) {
       .def("copy", [](const adaseg::Params& p) { return p; });
 
   m.attr("CHOICES") = py::dict(
-      py::arg("normal_method") = all_words(normal_methods), py::arg("relocation") = all_words(relocations),
+      py::arg("normal_method") = all_words(normal_methods), py::arg("reweighting") = all_words(reweightings),
+      py::arg("relocation") = all_words(relocations),
       py::arg("curvature_gain") = all_words(curvature_gains),
       py::arg("connectivity") = all_words(connectivity_rules),
       py::arg("normal_reference") = all_words(normal_references),

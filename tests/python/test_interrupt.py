@@ -58,7 +58,7 @@ def test_exception_in_progress_is_raised_as_it_was(points):
         pass
 
     def fail(stage, fraction):
-        if stage == "normals":
+        if stage == "relocation":
             raise Oops("from the callback")
 
     with pytest.raises(Oops, match="from the callback"):
@@ -129,28 +129,28 @@ def test_sigint_from_a_timer_thread_stops_a_long_run(big_points, big_run_seconds
 
 
 def test_sigint_in_a_frequently_reporting_stage_stops_within_a_fraction_of_a_second(big_points):
-    """The signal comes from another thread once the normals stage is under way."""
+    """The signal comes from another thread once the relocation stage (Eq. 9) is under way."""
     stage = []
     sent = []
 
     def watch(name, fraction):
         stage.append((name, fraction))
 
-    def interrupt_in_normals():
-        while not any(name == "normals" and f > 0.05 for name, f in stage[-3:]):
+    def interrupt_in_relocation():
+        while not any(name == "relocation" and f > 0.05 for name, f in stage[-3:]):
             time.sleep(0.001)
         sent.append(time.monotonic())
         signal.raise_signal(signal.SIGINT)
 
     with _DefaultSigint():
-        thread = threading.Thread(target=interrupt_in_normals, daemon=True)
+        thread = threading.Thread(target=interrupt_in_relocation, daemon=True)
         thread.start()
         with pytest.raises(KeyboardInterrupt):
             adaseg.segment(big_points, progress=watch)
         stopped = time.monotonic()
         thread.join(5)
     assert sent and stopped - sent[0] < 0.5, f"took {stopped - sent[0]:.2f} s to stop"
-    assert stage[-1][0] == "normals" and stage[-1][1] < 1.0
+    assert stage[-1][0] == "relocation" and stage[-1][1] < 1.0
 
 
 def test_gil_is_released_while_the_core_runs(medium_points):

@@ -20,7 +20,8 @@ def test_result_arrays_and_scalars(scene, scene_result):
         assert np.all(np.isfinite(a)), name
     assert r.normals.shape == (n, 3)
     np.testing.assert_allclose(np.linalg.norm(r.normals, axis=1), 1.0, atol=1e-9)
-    assert r.relocated is None
+    # Noise relocation (Eq. 9) is on by default: the moved points come back too.
+    assert r.relocated is not None and r.relocated.shape == (n, 3)
     assert r.n_points == r.n_finite == n
     assert 0 < r.initial_alpha and 0 < r.alpha
     assert r.sigma == pytest.approx(0.003) and not r.sigma_automatic
@@ -53,10 +54,11 @@ def test_defaults_are_the_cores():
     assert inspect.signature(adaseg.segment).parameters["sigma"].default == core.sigma
     estimator = adaseg.SelfAdaptiveSegmentation()
     for name, value in estimator.get_params().items():
-        if name in ("threads", "progress"):
-            assert value is None
+        if name == "sigma":
+            assert value == core.sigma
         else:
-            assert getattr(core, name) == value, name
+            # None: the core's own default, which the estimator does not repeat.
+            assert value is None, name
 
 
 def test_automatic_sigma(small_scene):
@@ -97,12 +99,17 @@ def test_analyse_then_grow_equals_segment(small_scene):
 def test_advanced_options_reach_the_core(small_scene):
     points = small_scene[0]
     base = adaseg.segment(points)
-    r = adaseg.segment(points, relocation="on")
-    assert r.relocated is not None and r.relocated.shape == points.shape
-    assert np.nanmax(np.abs(r.relocated - points)) > 0
-    assert adaseg.segment(points, relocation=True).relocated is not None
-    pca = adaseg.segment(points, normal_method="pca")
-    assert not np.array_equal(pca.normals, base.normals)
+    assert base.relocated is not None and base.relocated.shape == points.shape
+    assert np.nanmax(np.abs(base.relocated - points)) > 0
+    off = adaseg.segment(points, relocation="off")
+    assert off.relocated is None
+    assert adaseg.segment(points, relocation=False).relocated is None
+    robust = adaseg.segment(points, relocation="off", normal_method="robust")
+    assert not np.array_equal(robust.normals, off.normals)
+    stationary = adaseg.segment(points, relocation="off", normal_method="robust", reweighting="stationary")
+    assert not np.array_equal(stationary.normals, robust.normals)
+    isolated = adaseg.segment(points, min_isolated_neighbourhoods=100.0)
+    assert isolated.n_unassigned >= base.n_unassigned
     keep = adaseg.segment(points, small_segments="keep")
     assert keep.n_segments >= base.n_segments
     unassign = adaseg.segment(points, small_segments="unassign")
