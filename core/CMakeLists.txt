@@ -43,6 +43,10 @@ if(ADASEG_WITH_CERES)
   target_link_libraries(adaseg PRIVATE Ceres::ceres)
 endif()
 target_compile_options(adaseg PRIVATE -Wall -Wextra)
+# The reweighted fits and the density kernel spend their time in exp(): let the compiler use
+# glibc's vector exp there. These files see finite points only (non-finite ones are dropped
+# before any stage), so fast-math's assumptions hold.
+set_source_files_properties(src/normals.cpp src/density.cpp PROPERTIES COMPILE_OPTIONS "-O3;-ffast-math")
 
 if(ADASEG_BUILD_CLI)
   add_executable(adaseg_cli cli/main.cpp)

@@ -122,25 +122,55 @@ Neighbourhoods radius_neighbourhoods(const NeighbourIndex& index, double radius,
                                      Execution& execution) {
   const Points& points = index.points();
   const std::size_t n = static_cast<std::size_t>(points.rows());
-  // Blocks of points searched in parallel into their own buffers, then packed in order:
-  // the result is the same whatever thread searched which block.
-  constexpr std::size_t block = 4096;
-  const std::size_t blocks = (n + block - 1) / block;
-  std::vector<std::vector<std::uint32_t>> block_indices(blocks);
+  // Groups of consecutive points (close in space when the points are in spatial order) share
+  // one tree search: the ball of radius alpha + e around the group's centre, e its
+  // half-diagonal, holds every neighbour of every point of the group, and each point then
+  // keeps the candidates within alpha. The sets are exactly those of one search per point;
+  // each group writes its own buffer, so the result does not depend on the threads.
+  constexpr std::size_t group = 128;
+  const std::size_t groups = (n + group - 1) / group;
+  std::vector<std::vector<std::uint32_t>> block_indices(groups);
   Neighbourhoods result;
   result.radius = radius;
   result.offsets.assign(n + 1, 0);
-  parallel_for(blocks, execution, [&](std::size_t b) {
-    std::vector<std::uint32_t> found;
-    auto& out = block_indices[b];
-    const std::size_t last = std::min(n, (b + 1) * block);
-    for (std::size_t i = b * block; i < last; ++i) {
-      // In the tree's order: deterministic, and spatially coherent like the points.
-      index.within(points.row(i).data(), radius, found);
-      result.offsets[i + 1] = found.size();
-      out.insert(out.end(), found.begin(), found.end());
+  const double squared_radius = radius * radius;
+  parallel_for(groups, execution, [&](std::size_t g) {
+    thread_local std::vector<std::uint32_t> candidates;
+    thread_local std::vector<double> candidate_xyz;
+    auto& out = block_indices[g];
+    const std::size_t first = g * group, last = std::min(n, first + group);
+    const Eigen::RowVector3d low = points.middleRows(first, last - first).colwise().minCoeff();
+    const Eigen::RowVector3d high = points.middleRows(first, last - first).colwise().maxCoeff();
+    const Eigen::RowVector3d centre = (low + high) / 2;
+    const double extent = (high - low).norm() / 2;
+    if (extent > radius) {  // a jump of the curve: the group is spread out
+      for (std::size_t i = first; i < last; ++i) {
+        index.within(points.row(i).data(), radius, candidates);
+        result.offsets[i + 1] = candidates.size();
+        out.insert(out.end(), candidates.begin(), candidates.end());
+      }
+      return;
+    }
+    index.within(centre.data(), radius + extent, candidates);
+    // About (alpha / (alpha + e))^2 of the candidates are neighbours, on a surface.
+    const double kept = radius / (radius + extent);
+    out.reserve(static_cast<std::size_t>(1.3 * kept * kept * static_cast<double>(candidates.size()) *
+                                         static_cast<double>(last - first)));
+    candidate_xyz.resize(3 * candidates.size());
+    for (std::size_t k = 0; k < candidates.size(); ++k)
+      for (int d = 0; d < 3; ++d) candidate_xyz[3 * k + d] = points(candidates[k], d);
+    for (std::size_t i = first; i < last; ++i) {
+      const double x = points(i, 0), y = points(i, 1), z = points(i, 2);
+      const std::size_t before = out.size();
+      for (std::size_t k = 0; k < candidates.size(); ++k) {
+        const double dx = candidate_xyz[3 * k] - x, dy = candidate_xyz[3 * k + 1] - y,
+                     dz = candidate_xyz[3 * k + 2] - z;
+        if (dx * dx + dy * dy + dz * dz < squared_radius) out.push_back(candidates[k]);
+      }
+      result.offsets[i + 1] = out.size() - before;
     }
   });
+  const std::size_t blocks = groups;
   std::partial_sum(result.offsets.begin(), result.offsets.end(), result.offsets.begin());
   result.indices.resize(result.offsets.back());
   std::vector<std::uint64_t> block_start(blocks + 1, 0);

@@ -16,18 +16,58 @@ double lambda_for(double alpha, const RobustNormalParams& params) {
   return 1.0 / (s * s);
 }
 
-// Smallest eigenvector of the weighted scatter sum_k w_k (o_k - c)(o_k - c)^T.
-template <class Weight>
-Eigen::Vector3d weighted_smallest_axis(const Points& points, const Eigen::Vector3d& origin,
-                                       const std::uint32_t* first, const std::uint32_t* last,
-                                       const Eigen::Vector3d& centre, Weight&& weight) {
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const std::uint32_t* j = first; j != last; ++j) {
-    const Eigen::Vector3d o = points.row(*j).transpose() - origin - centre;
-    scatter.noalias() += weight(o) * (o * o.transpose());
+// The offsets o_k = p_k - p of one neighbourhood, gathered once (every iteration of a
+// reweighted fit reads them again), as separate coordinate arrays so the loops vectorise.
+struct Offsets {
+  std::vector<double> x, y, z, w;
+  void gather(const Points& points, std::size_t point, const std::uint32_t* first,
+              const std::uint32_t* last) {
+    const std::size_t k = static_cast<std::size_t>(last - first);
+    x.resize(k), y.resize(k), z.resize(k), w.resize(k);
+    for (std::size_t j = 0; j < k; ++j) {
+      x[j] = points(first[j], 0) - points(point, 0);
+      y[j] = points(first[j], 1) - points(point, 1);
+      z[j] = points(first[j], 2) - points(point, 2);
+    }
   }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(scatter);
-  return solver.eigenvectors().col(0);
+};
+
+// One pass of a reweighted plane fit: w_k from the residual r_k = (o_k - c).n by the
+// reweighting rule, then sum w, sum w o and sum w o o^T.
+struct WeightedSums {
+  double weight = 0;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+};
+
+WeightedSums weighted_sums(Offsets& o, const Eigen::Vector3d& c, const Eigen::Vector3d& n,
+                           double lambda, Reweighting rule) {
+  const std::size_t k = o.x.size();
+  const double d = c.dot(n);
+  for (std::size_t j = 0; j < k; ++j) {
+    const double r = o.x[j] * n.x() + o.y[j] * n.y() + o.z[j] * n.z() - d;
+    o.w[j] = lambda * r * r;
+  }
+  for (std::size_t j = 0; j < k; ++j) {
+    const double t = o.w[j];
+    o.w[j] = rule == Reweighting::Welsch ? std::exp(-t) : std::exp(-t) * (1.0 - t);
+  }
+  double s = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
+  for (std::size_t j = 0; j < k; ++j) {
+    const double w = o.w[j], x = o.x[j], y = o.y[j], z = o.z[j];
+    s += w, sx += w * x, sy += w * y, sz += w * z;
+    sxx += w * x * x, sxy += w * x * y, sxz += w * x * z;
+    syy += w * y * y, syz += w * y * z, szz += w * z * z;
+  }
+  WeightedSums sums;
+  sums.weight = s;
+  sums.first << sx, sy, sz;
+  sums.second << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
+  return sums;
+}
+
+Eigen::Vector3d smallest_axis(const Eigen::Matrix3d& scatter) {
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(0);
 }
 
 void orient_outwards(Normals& normals, const Points& points) {
@@ -51,21 +91,13 @@ double normal_objective(const Points& points, std::size_t point, const std::uint
 Eigen::Vector3d robust_normal(const Points& points, std::size_t point, const std::uint32_t* first,
                               const std::uint32_t* last, double lambda,
                               const Eigen::Vector3d& initial, const RobustNormalParams& params) {
-  // The offsets o_k are gathered once: every iteration reads them again.
-  thread_local std::vector<Eigen::Vector3d> offsets;
-  offsets.clear();
-  for (const std::uint32_t* j = first; j != last; ++j)
-    offsets.push_back((points.row(*j) - points.row(point)).transpose());
+  thread_local Offsets offsets;
+  offsets.gather(points, point, first, last);
   Eigen::Vector3d n = initial.normalized();
   for (int it = 0; it < params.max_iterations; ++it) {
     const Eigen::Vector3d previous = n;
-    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-    for (const Eigen::Vector3d& o : offsets) {
-      const double t = lambda * o.dot(previous) * o.dot(previous);
-      const double w = params.reweighting == Reweighting::Welsch ? std::exp(-t) : std::exp(-t) * (1.0 - t);
-      scatter.noalias() += w * (o * o.transpose());
-    }
-    n = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(0);
+    // Eq. 8's plane passes through p itself: the scatter is about p.
+    n = smallest_axis(weighted_sums(offsets, Eigen::Vector3d::Zero(), previous, lambda, params.reweighting).second);
     if (1.0 - std::fabs(n.dot(previous)) < params.tolerance) break;
   }
   return n;
@@ -113,29 +145,20 @@ Relocation relocate_points(const Points& points, const Neighbourhoods& neighbour
   const double lambda = lambda_for(alpha, params);
   Relocation result{points, moments.smallest_axis};
   parallel_for(neighbourhoods.point_count(), execution, [&](std::size_t i) {
-    const std::uint32_t* first = neighbourhoods.begin(i);
-    const std::uint32_t* last = neighbourhoods.end(i);
+    thread_local Offsets offsets;
+    offsets.gather(points, i, neighbourhoods.begin(i), neighbourhoods.end(i));
     const Eigen::Vector3d p = points.row(i).transpose();
-    // The plane (c, n), c relative to p: start from the PCA plane through M0.
+    // The plane (c, n), c relative to p: start from the PCA plane through M0. Each iteration
+    // weights the points by their residual to the current plane and fits the weighted plane
+    // (weighted centroid, smallest axis of the weighted scatter about it) in one pass.
     Eigen::Vector3d c = moments.centroid.row(i).transpose() - p;
     Eigen::Vector3d n = moments.smallest_axis.row(i).transpose();
     for (int it = 0; it < params.max_iterations; ++it) {
       const Eigen::Vector3d previous = n;
-      Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
-      double weight_sum = 0;
-      for (const std::uint32_t* j = first; j != last; ++j) {
-        const Eigen::Vector3d o = points.row(*j).transpose() - p;
-        const double r = (o - c).dot(n);
-        const double w = std::exp(-lambda * r * r);
-        weighted += w * o;
-        weight_sum += w;
-      }
-      if (weight_sum <= 0) break;
-      c = weighted / weight_sum;
-      n = weighted_smallest_axis(points, p, first, last, c, [&](const Eigen::Vector3d& o) {
-        const double r = o.dot(previous);
-        return std::exp(-lambda * r * r);
-      });
+      const WeightedSums sums = weighted_sums(offsets, c, n, lambda, params.reweighting);
+      if (sums.weight <= 0) break;
+      c = sums.first / sums.weight;
+      n = smallest_axis(sums.second - sums.weight * (c * c.transpose()));
       if (1.0 - std::fabs(n.dot(previous)) < params.tolerance) break;
     }
     result.positions.row(i) = (p + c.dot(n) * n).transpose();
