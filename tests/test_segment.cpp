@@ -111,7 +111,7 @@ TEST(Segment, PrimitivesSceneAtDefaults) {
     expect_consistent(r);
     EXPECT_GT(adjusted_rand_index(scene.labels, r.labels), 0.8) << "seed " << seed;
     // Ten parts; the defaults (chosen for plants and these scenes together, docs/algorithm.md)
-    // split the curved parts a little: 16-19 segments were measured.
+    // split the curved parts a little: 14 and 16 segments were measured at 20k points.
     EXPECT_GE(r.segment_count, 8u);
     EXPECT_LE(r.segment_count, 24u);
   }

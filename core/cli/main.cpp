@@ -44,7 +44,7 @@ options:
   -o, --output FILE        PLY with an int 'label' (-1: unassigned), a colour per segment
                            and every property of the input (clashing ones renamed input_*)
   --sigma S|auto           normal threshold on the 1 - |cos| scale, 0 < S <= 1; smaller
-                           gives more segments (default 0.003, about 4.4 degrees); auto:
+                           gives more segments (default 0.005, about 5.7 degrees); auto:
                            sigma-factor times the cloud's own normal spread
   --threads N              worker threads (default: all cores)
   --stats FILE.json        alpha, sigma, segment sizes, seeds and seconds per stage

@@ -3,7 +3,7 @@ Visual Computer, 2017), with the same C++ core as the adaseg command line.
 
 >>> import adaseg
 >>> points, parts = adaseg.primitives_scene(20000)      # a test scene with its true parts
->>> result = adaseg.segment(points)                     # sigma 0.003 on the 1 - |cos| scale
+>>> result = adaseg.segment(points)                     # sigma 0.005 on the 1 - |cos| scale
 >>> result.n_segments, result.labels[:5]                # doctest: +SKIP
 >>> adaseg.adjusted_rand_index(parts, result.labels)    # doctest: +SKIP
 

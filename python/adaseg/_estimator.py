@@ -21,7 +21,7 @@ class SelfAdaptiveSegmentation:
     Parameters
     ----------
     sigma : float in (0, 1], None or "auto"
-        Normal threshold on the 1 - |cos| scale (default 0.003, about 4.4 degrees);
+        Normal threshold on the 1 - |cos| scale (default 0.005, about 5.7 degrees);
         None/"auto": sigma_factor times the cloud's normal spread.
     threads : int or None
         Worker threads (None: all cores). Labels do not depend on it.

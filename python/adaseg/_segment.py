@@ -152,7 +152,7 @@ def segment(points: Any, sigma: Any = DEFAULT_SIGMA, *, threads: Optional[int] =
         infinite coordinate get label -1. At least 16 finite points.
     sigma : float in (0, 1], or None / "auto"
         Normal threshold on the 1 - |cos(angle)| scale: a point joins a segment when
-        1 - |n_q . n_c| < sigma. Default 0.003 (about 4.4 degrees); 0.005 is about 5.7
+        1 - |n_q . n_c| < sigma. Default 0.005 (about 5.7 degrees); 0.003 is about 4.4
         degrees, 0.02 about 11.5, 0.13 about 30. Smaller gives more segments. None or
         "auto": sigma_factor (default 2) times the cloud's own normal spread.
     threads : int, optional

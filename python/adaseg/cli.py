@@ -72,7 +72,7 @@ def _add_segment_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("input", metavar="IN", help="the point cloud")
     p.add_argument("--sigma", type=_sigma, default=_params.DEFAULT_SIGMA, metavar="S|auto",
                    help="normal threshold on the 1 - |cos| scale, 0 < S <= 1; smaller gives more "
-                        "segments (default 0.003, about 4.4 degrees); auto: sigma-factor times "
+                        "segments (default 0.005, about 5.7 degrees); auto: sigma-factor times "
                         "the cloud's own normal spread")
     p.add_argument("--threads", type=_positive_whole("--threads"), metavar="N",
                    help="worker threads (default: all cores)")

@@ -133,7 +133,7 @@ def test_cli_segment_like_the_cpp_command(tmp_path, scene_file, small_scene, cap
     err = capsys.readouterr().err
     assert "adaseg: 5000 points, alpha" in err and "segments" in err
     cloud = adaseg.read(out)
-    expected = adaseg.segment(small_scene[0].astype(np.float32)).labels
+    expected = adaseg.segment(small_scene[0].astype(np.float32), 0.003).labels
     np.testing.assert_array_equal(cloud["label"], expected)
     np.testing.assert_array_equal(cloud["part"], small_scene[1])
     assert cloud["positions"].dtype == np.float32

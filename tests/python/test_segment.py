@@ -24,7 +24,7 @@ def test_result_arrays_and_scalars(scene, scene_result):
     assert r.relocated is not None and r.relocated.shape == (n, 3)
     assert r.n_points == r.n_finite == n
     assert 0 < r.initial_alpha and 0 < r.alpha
-    assert r.sigma == pytest.approx(0.003) and not r.sigma_automatic
+    assert r.sigma == pytest.approx(adaseg.DEFAULT_SIGMA) and not r.sigma_automatic
     assert set(np.unique(r.labels)) <= set(range(-1, r.n_segments))
     assert r.segment_sizes().sum() + r.n_unassigned == n
     # every segment starts at its seed
@@ -44,7 +44,7 @@ def test_finds_the_parts(scene, scene_result):
 def test_repr_is_readable(scene_result):
     text = repr(scene_result)
     assert text.startswith("Segmentation(n_points=20000, n_segments=")
-    assert "sigma=0.003" in text and "alpha=" in text
+    assert f"sigma={adaseg.DEFAULT_SIGMA:g}" in text and "alpha=" in text
 
 
 def test_defaults_are_the_cores():

@@ -31,7 +31,7 @@ struct Params {
   // 1 - |n_q . n_c| < sigma. Small: more segments; 1: one segment per connected part.
   // Unset: automatic, sigma_factor times the cloud's own normal spread (Analysis); measured
   // worse than the fixed default on held-out data, so an option (docs/algorithm.md).
-  std::optional<double> sigma = 0.003;
+  std::optional<double> sigma = 0.005;
   double sigma_factor = 2.0;
   int threads = 0;  // 0: OpenMP's default
   // The neighbour lists (4 bytes per neighbour pair) may use at most this much memory; a
