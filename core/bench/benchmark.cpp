@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
 
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  std::printf("points=%zu threads=%d alpha=%.6g neighbours=%.1f segments=%zu total=%.3f "
+  std::printf("points=%zu threads=%d alpha=%.6g mean_neighbours=%.1f segments=%zu total=%.3f "
               "reference_build=%.3f reference_search=%.3f peak_mib=%.0f",
               n, execution.threads(), result.analysis.radius, result.analysis.mean_neighbours,
               result.segment_count, total, build, search, usage.ru_maxrss / 1024.0);

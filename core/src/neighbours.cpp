@@ -118,70 +118,79 @@ double Neighbourhoods::mean_size() const {
   return n ? static_cast<double>(indices.size()) / static_cast<double>(n) : 0.0;
 }
 
+namespace {
+
+// The neighbours closer than radius of every point of the group [first, last): with rows ==
+// nullptr their counts go to counts[i]; else each point's are written at rows[offsets[i]].
+// Consecutive points (close in space when the points are in spatial order) share one tree
+// search: the ball of radius alpha + e around the group's centre, e its half-diagonal, holds
+// every neighbour of every point of the group, and each point keeps the candidates within
+// alpha. The sets are exactly those of one search per point. The filter is branch-free (a
+// candidate is written, then kept or overwritten), so it runs at the speed of the arithmetic.
+void group_neighbours(const NeighbourIndex& index, std::size_t first, std::size_t last,
+                      double radius, std::uint64_t* counts, const std::uint64_t* offsets,
+                      std::uint32_t* rows) {
+  thread_local std::vector<std::uint32_t> candidates, kept;
+  thread_local std::vector<double> candidate_xyz;
+  const Points& points = index.points();
+  const Eigen::RowVector3d low = points.middleRows(first, last - first).colwise().minCoeff();
+  const Eigen::RowVector3d high = points.middleRows(first, last - first).colwise().maxCoeff();
+  const Eigen::RowVector3d centre = (low + high) / 2;
+  const double extent = (high - low).norm() / 2;
+  if (extent > radius) {  // a jump of the curve: the group is spread out
+    for (std::size_t i = first; i < last; ++i) {
+      index.within(points.row(i).data(), radius, candidates);
+      if (rows) std::copy(candidates.begin(), candidates.end(), rows + offsets[i]);
+      else counts[i] = candidates.size();
+    }
+    return;
+  }
+  index.within(centre.data(), radius + extent, candidates);
+  const std::size_t c = candidates.size();
+  candidate_xyz.resize(3 * c);
+  kept.resize(c);
+  for (std::size_t k = 0; k < c; ++k)
+    for (int d = 0; d < 3; ++d) candidate_xyz[3 * k + d] = points(candidates[k], d);
+  const double squared_radius = radius * radius;
+  for (std::size_t i = first; i < last; ++i) {
+    const double x = points(i, 0), y = points(i, 1), z = points(i, 2);
+    std::size_t count = 0;
+    for (std::size_t k = 0; k < c; ++k) {
+      const double dx = candidate_xyz[3 * k] - x, dy = candidate_xyz[3 * k + 1] - y,
+                   dz = candidate_xyz[3 * k + 2] - z;
+      kept[count] = candidates[k];
+      count += dx * dx + dy * dy + dz * dz < squared_radius;
+    }
+    if (rows) std::copy(kept.begin(), kept.begin() + static_cast<std::ptrdiff_t>(count), rows + offsets[i]);
+    else counts[i] = count;
+  }
+}
+
+}  // namespace
+
 Neighbourhoods radius_neighbourhoods(const NeighbourIndex& index, double radius,
                                      Execution& execution) {
-  const Points& points = index.points();
-  const std::size_t n = static_cast<std::size_t>(points.rows());
-  // Groups of consecutive points (close in space when the points are in spatial order) share
-  // one tree search: the ball of radius alpha + e around the group's centre, e its
-  // half-diagonal, holds every neighbour of every point of the group, and each point then
-  // keeps the candidates within alpha. The sets are exactly those of one search per point;
-  // each group writes its own buffer, so the result does not depend on the threads.
-  constexpr std::size_t group = 128;
+  const std::size_t n = static_cast<std::size_t>(index.points().rows());
+  constexpr std::size_t group = 16;
   const std::size_t groups = (n + group - 1) / group;
-  std::vector<std::vector<std::uint32_t>> block_indices(groups);
   Neighbourhoods result;
   result.radius = radius;
   result.offsets.assign(n + 1, 0);
-  const double squared_radius = radius * radius;
+  // Two passes, counting then filling the one allocation in place: no per-thread buffers to
+  // copy, and each row's order is the candidates' order, whatever the thread count.
+  execution.begin_part(0.0, 0.5);
   parallel_for(groups, execution, [&](std::size_t g) {
-    thread_local std::vector<std::uint32_t> candidates;
-    thread_local std::vector<double> candidate_xyz;
-    auto& out = block_indices[g];
-    const std::size_t first = g * group, last = std::min(n, first + group);
-    const Eigen::RowVector3d low = points.middleRows(first, last - first).colwise().minCoeff();
-    const Eigen::RowVector3d high = points.middleRows(first, last - first).colwise().maxCoeff();
-    const Eigen::RowVector3d centre = (low + high) / 2;
-    const double extent = (high - low).norm() / 2;
-    if (extent > radius) {  // a jump of the curve: the group is spread out
-      for (std::size_t i = first; i < last; ++i) {
-        index.within(points.row(i).data(), radius, candidates);
-        result.offsets[i + 1] = candidates.size();
-        out.insert(out.end(), candidates.begin(), candidates.end());
-      }
-      return;
-    }
-    index.within(centre.data(), radius + extent, candidates);
-    // About (alpha / (alpha + e))^2 of the candidates are neighbours, on a surface.
-    const double kept = radius / (radius + extent);
-    out.reserve(static_cast<std::size_t>(1.3 * kept * kept * static_cast<double>(candidates.size()) *
-                                         static_cast<double>(last - first)));
-    candidate_xyz.resize(3 * candidates.size());
-    for (std::size_t k = 0; k < candidates.size(); ++k)
-      for (int d = 0; d < 3; ++d) candidate_xyz[3 * k + d] = points(candidates[k], d);
-    for (std::size_t i = first; i < last; ++i) {
-      const double x = points(i, 0), y = points(i, 1), z = points(i, 2);
-      const std::size_t before = out.size();
-      for (std::size_t k = 0; k < candidates.size(); ++k) {
-        const double dx = candidate_xyz[3 * k] - x, dy = candidate_xyz[3 * k + 1] - y,
-                     dz = candidate_xyz[3 * k + 2] - z;
-        if (dx * dx + dy * dy + dz * dz < squared_radius) out.push_back(candidates[k]);
-      }
-      result.offsets[i + 1] = out.size() - before;
-    }
+    group_neighbours(index, g * group, std::min(n, (g + 1) * group), radius,
+                     result.offsets.data() + 1, nullptr, nullptr);
   });
-  const std::size_t blocks = groups;
   std::partial_sum(result.offsets.begin(), result.offsets.end(), result.offsets.begin());
   result.indices.resize(result.offsets.back());
-  std::vector<std::uint64_t> block_start(blocks + 1, 0);
-  for (std::size_t b = 0; b < blocks; ++b) block_start[b + 1] = block_start[b] + block_indices[b].size();
-  // Packing is quick next to the search: no progress of its own.
-#pragma omp parallel for schedule(static) num_threads(execution.threads())
-  for (std::ptrdiff_t b = 0; b < static_cast<std::ptrdiff_t>(blocks); ++b) {
-    std::copy(block_indices[b].begin(), block_indices[b].end(),
-              result.indices.begin() + static_cast<std::ptrdiff_t>(block_start[b]));
-    std::vector<std::uint32_t>().swap(block_indices[b]);
-  }
+  execution.begin_part(0.5, 1.0);
+  parallel_for(groups, execution, [&](std::size_t g) {
+    group_neighbours(index, g * group, std::min(n, (g + 1) * group), radius, nullptr,
+                     result.offsets.data(), result.indices.data());
+  });
+  execution.begin_part(0.0, 1.0);
   return result;
 }
 
