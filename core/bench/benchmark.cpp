@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 #include <string>
 
 using namespace adaseg;
@@ -32,7 +33,13 @@ int main(int argc, char** argv) {
   const LabelledPoints scene = primitives_scene(n, 0.001, 1);
 
   auto start = Clock::now();
-  const Result result = segment(scene.points, params);
+  Result result;
+  try {
+    result = segment(scene.points, params);
+  } catch (const std::invalid_argument& e) {  // e.g. the neighbour lists would not fit
+    std::printf("points=%zu refused: %s\n", n, e.what());
+    return 0;
+  }
   const double total = seconds_since(start);
 
   // The reference: a kd-tree over the same points and one radius search per point at alpha.
