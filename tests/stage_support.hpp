@@ -3,6 +3,7 @@
 // where that is the obvious way) so that it can serve as an independent reference.
 #pragma once
 
+#include "adaseg/neighbours.hpp"
 #include "adaseg/point_cloud.hpp"
 
 #include <Eigen/Core>
@@ -106,6 +107,18 @@ inline std::vector<std::uint32_t> brute_within(const Points& points, const doubl
 inline double line_angle_degrees(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const double c = std::min(1.0, std::fabs(a.normalized().dot(b.normalized())));
   return std::acos(c) * 180.0 / M_PI;
+}
+
+// FDN lists written by hand, one row per point.
+inline adaseg::Neighbourhoods hand_neighbourhoods(const std::vector<std::vector<std::uint32_t>>& rows) {
+  adaseg::Neighbourhoods n;
+  n.offsets.push_back(0);
+  for (const auto& row : rows) {
+    n.indices.insert(n.indices.end(), row.begin(), row.end());
+    n.offsets.push_back(n.indices.size());
+  }
+  n.radius = 1;
+  return n;
 }
 
 }  // namespace adaseg_test

@@ -66,16 +66,6 @@ double sphere_curvature(double radius, double alpha) {
   return h * h / (12 * alpha * (radius - h / 3));
 }
 
-Neighbourhoods hand_neighbourhoods(const std::vector<std::vector<std::uint32_t>>& rows) {
-  Neighbourhoods n;
-  n.offsets.push_back(0);
-  for (const auto& row : rows) {
-    n.indices.insert(n.indices.end(), row.begin(), row.end());
-    n.offsets.push_back(n.indices.size());
-  }
-  n.radius = 1;
-  return n;
-}
 
 }  // namespace
 

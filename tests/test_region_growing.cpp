@@ -1,6 +1,7 @@
 // Region growing (Algorithm 2) and small-segment resolution, on hand-made neighbourhoods,
 // normals and curvatures.
 #include "adaseg/region_growing.hpp"
+#include "stage_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,19 +11,10 @@
 #include <vector>
 
 using namespace adaseg;
+using adaseg_test::hand_neighbourhoods;
 
 namespace {
 
-Neighbourhoods hand_neighbourhoods(const std::vector<std::vector<std::uint32_t>>& rows) {
-  Neighbourhoods n;
-  n.offsets.push_back(0);
-  for (const auto& row : rows) {
-    n.indices.insert(n.indices.end(), row.begin(), row.end());
-    n.offsets.push_back(n.indices.size());
-  }
-  n.radius = 1;
-  return n;
-}
 
 // A chain 0 - 1 - ... - (n-1): FDN(i) = {i-1, i, i+1}.
 Neighbourhoods chain(std::uint32_t n) {
