@@ -1,8 +1,9 @@
 """adaseg.read / adaseg.write and the command line's runs over the core's readers and writers
-(core/src/io). These need the I/O sources, so they pass once those are merged."""
+(core/src/io), and the same labels as the C++ command line."""
 
 import json
 import os
+import subprocess
 
 import numpy as np
 import pytest
@@ -176,3 +177,27 @@ def test_cli_bad_input_file(tmp_path, capsys):
     assert main(["segment", str(few), "-o", str(tmp_path / "o.ply")]) == 1
     assert "need at least 16 points" in capsys.readouterr().err
     assert not os.path.exists(tmp_path / "o.ply")
+
+
+def _cpp_command_line():
+    """The C++ adaseg built by scripts/build (or ADASEG_CLI), or None."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    path = os.environ.get("ADASEG_CLI") or os.path.join(here, "..", "..", "build", "core", "adaseg")
+    return path if os.path.isfile(path) and os.access(path, os.X_OK) else None
+
+
+@pytest.mark.skipif(_cpp_command_line() is None,
+                    reason="the C++ command line is not built (scripts/build, or set ADASEG_CLI)")
+def test_same_labels_as_the_cpp_command_line(tmp_path):
+    """The module and the C++ command line run the same core: identical labels on one file."""
+    sample = tmp_path / "scene.ply"
+    points, parts = adaseg.primitives_scene(8000, 0.002, 5)
+    adaseg.write(sample, points, part=parts)
+    out = tmp_path / "cpp.ply"
+    run = subprocess.run([_cpp_command_line(), "segment", str(sample), "-o", str(out), "-q"],
+                         capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    cpp_labels = adaseg.read(out)["label"]
+    ours = adaseg.segment(adaseg.read(sample)["positions"])
+    np.testing.assert_array_equal(ours.labels, cpp_labels)
+    assert ours.n_segments == len(set(cpp_labels.tolist()) - {-1})
