@@ -34,3 +34,28 @@ if(ADASEG_BUILD_CLI)
   target_compile_definitions(test_cli PRIVATE ADASEG_CLI="$<TARGET_FILE:adaseg_cli>")
   add_dependencies(test_cli adaseg_cli)
 endif()
+
+# The MeshLab filter in the real meshlabserver and meshlab (tests/meshlab/). Built and
+# registered always: without the plugin every test reports itself skipped, with the reason.
+adaseg_add_test(test_meshlab)
+if(ADASEG_WITH_MESHLAB)
+  set(adaseg_meshlab_plugin "$<TARGET_FILE:filter_adaseg>")
+  add_dependencies(test_meshlab filter_adaseg)
+else()
+  set(adaseg_meshlab_plugin "")
+endif()
+target_compile_definitions(test_meshlab PRIVATE
+  ADASEG_MESHLAB_PLUGIN="${adaseg_meshlab_plugin}"
+  ADASEG_MESHLAB_SKIP_REASON="${ADASEG_MESHLAB_REASON}"
+  ADASEG_MESHLAB_TOOLS="${CMAKE_CURRENT_SOURCE_DIR}/meshlab"
+  ADASEG_SAMPLE_DIR="${PROJECT_SOURCE_DIR}/samples"
+  ADASEG_CLI="$<TARGET_FILE:adaseg_cli>")
+add_dependencies(test_meshlab adaseg_cli)
+
+# The GUI: opens Filters > Segmentation in meshlab under Xvfb with xdotool and keeps a
+# screenshot in build/artifacts/meshlab_filters_menu.png. Exit code 77: skipped (reason printed).
+add_test(NAME meshlab_gui_filters_menu
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/meshlab/gui-test"
+          "${CMAKE_CURRENT_BINARY_DIR}/tmp/meshlab-gui" "${adaseg_meshlab_plugin}"
+          "${PROJECT_BINARY_DIR}/artifacts/meshlab_filters_menu.png" "${ADASEG_MESHLAB_REASON}")
+set_tests_properties(meshlab_gui_filters_menu PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
