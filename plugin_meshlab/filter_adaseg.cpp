@@ -282,7 +282,8 @@ void FilterAdasegPlugin::addSegmentationMenu(int attempts_left) {
 // With ADASEG_MESHLAB_MENU_REPORT=path, appends to that file what the Filters menu holds: one
 // line per submenu ("Filters > Point Set") and per action of the Point Set and Segmentation
 // submenus ("Filters > Segmentation > Self-Adaptive Segmentation"), and, once a menu is on
-// screen, the global rectangle of its entries ("geometry Filters > Segmentation x y w h").
+// screen, the global rectangle of its entries ("geometry Filters > Segmentation x y w h")
+// and whether each is enabled ("enabled Filters > Segmentation > Self-Adaptive Segmentation").
 void FilterAdasegPlugin::reportMenus(const QString& event) {
   const QByteArray path = qgetenv("ADASEG_MESHLAB_MENU_REPORT");
   if (path.isEmpty() || !filters_menu_) return;
@@ -296,6 +297,7 @@ void FilterAdasegPlugin::reportMenus(const QString& event) {
     const QPoint p = menu->mapToGlobal(r.topLeft());
     out << "geometry " << name << " " << p.x() << " " << p.y() << " " << r.width() << " "
         << r.height() << "\n";
+    out << (a->isEnabled() ? "enabled " : "disabled ") << name << "\n";
   };
   if (QWidget* bar = filters_menu_->parentWidget())
     if (auto* mb = qobject_cast<QMenuBar*>(bar))

@@ -57,5 +57,6 @@ add_dependencies(test_meshlab adaseg_cli)
 add_test(NAME meshlab_gui_filters_menu
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/meshlab/gui-test"
           "${CMAKE_CURRENT_BINARY_DIR}/tmp/meshlab-gui" "${adaseg_meshlab_plugin}"
-          "${PROJECT_BINARY_DIR}/artifacts/meshlab_filters_menu.png" "${ADASEG_MESHLAB_REASON}")
+          "${PROJECT_BINARY_DIR}/artifacts/meshlab_filters_menu.png" "${ADASEG_MESHLAB_REASON}"
+          "${PROJECT_SOURCE_DIR}/samples/primitives.ply")
 set_tests_properties(meshlab_gui_filters_menu PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
