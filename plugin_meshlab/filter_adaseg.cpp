@@ -10,6 +10,7 @@
 #include <QMainWindow>
 #include <QMenu>
 #include <QMenuBar>
+#include <QPushButton>
 #include <QStringList>
 #include <QTextStream>
 #include <QTimer>
@@ -231,6 +232,8 @@ bool FilterAdasegPlugin::applyFilter(QAction* action, MeshDocument& md,
       total += t.seconds;
     }
     Log("  total: %.3f s", total);
+    reportLine(QString("event applied %1 points %2 segments")
+                   .arg(vertices.size()).arg(r.segment_count));
     return true;
   } catch (const adaseg::Cancelled&) {
     return fail("Self-Adaptive Segmentation: cancelled.");
@@ -277,6 +280,29 @@ void FilterAdasegPlugin::addSegmentationMenu(int attempts_left) {
           [this] { QTimer::singleShot(200, this, [this] { reportMenus("shown Filters"); }); });
   connect(segmentation_menu_, &QMenu::aboutToShow, this,
           [this] { QTimer::singleShot(200, this, [this] { reportMenus("shown Segmentation"); }); });
+  // And where the parameter dialog's Apply and Close buttons are, once the filter was chosen.
+  for (QAction* a : actionList)
+    connect(a, &QAction::triggered, this, [this, window] {
+      QTimer::singleShot(700, this, [this, window] {
+        for (QPushButton* b : window->findChildren<QPushButton*>())
+          if (b->isVisible() && (without_ampersand(b->text()) == "Apply" ||
+                                 without_ampersand(b->text()) == "Close")) {
+            const QPoint p = b->mapToGlobal(QPoint(0, 0));
+            reportLine(QString("geometry %1 %2 %3 %4 %5")
+                           .arg(without_ampersand(b->text()))
+                           .arg(p.x()).arg(p.y()).arg(b->width()).arg(b->height()));
+          }
+        reportLine("event dialog");
+      });
+    });
+}
+
+void FilterAdasegPlugin::reportLine(const QString& line) {
+  const QByteArray path = qgetenv("ADASEG_MESHLAB_MENU_REPORT");
+  if (path.isEmpty()) return;
+  QFile file(QString::fromLocal8Bit(path));
+  if (!file.open(QIODevice::Append | QIODevice::Text)) return;
+  QTextStream(&file) << line << "\n";
 }
 
 // With ADASEG_MESHLAB_MENU_REPORT=path, appends to that file what the Filters menu holds: one

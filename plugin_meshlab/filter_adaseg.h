@@ -39,6 +39,7 @@ class FilterAdasegPlugin : public QObject, public MeshFilterInterface {
   // where there is no main window (meshlabserver).
   void addSegmentationMenu(int attempts_left);
   void reportMenus(const QString& event);
+  void reportLine(const QString& line);
   QMenu* filters_menu_ = nullptr;
   QMenu* segmentation_menu_ = nullptr;
 };

@@ -37,7 +37,13 @@ endif()
 
 # The MeshLab filter in the real meshlabserver and meshlab (tests/meshlab/). Built and
 # registered always: without the plugin every test reports itself skipped, with the reason.
-adaseg_add_test(test_meshlab)
+# They share one lock: several xvfb-run -a at once can race for a display number.
+add_executable(test_meshlab test_meshlab.cpp)
+target_link_libraries(test_meshlab PRIVATE adaseg GTest::gmock GTest::gtest_main)
+target_compile_definitions(test_meshlab PRIVATE
+  ADASEG_DATA_DIR="${ADASEG_DATA_DIR}"
+  ADASEG_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+gtest_discover_tests(test_meshlab DISCOVERY_TIMEOUT 60 PROPERTIES RESOURCE_LOCK meshlab_xvfb TIMEOUT 600)
 if(ADASEG_WITH_MESHLAB)
   set(adaseg_meshlab_plugin "$<TARGET_FILE:filter_adaseg>")
   add_dependencies(test_meshlab filter_adaseg)
@@ -59,4 +65,5 @@ add_test(NAME meshlab_gui_filters_menu
           "${CMAKE_CURRENT_BINARY_DIR}/tmp/meshlab-gui" "${adaseg_meshlab_plugin}"
           "${PROJECT_BINARY_DIR}/artifacts/meshlab_filters_menu.png" "${ADASEG_MESHLAB_REASON}"
           "${PROJECT_SOURCE_DIR}/samples/primitives.ply")
-set_tests_properties(meshlab_gui_filters_menu PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
+set_tests_properties(meshlab_gui_filters_menu PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180
+                     RESOURCE_LOCK meshlab_xvfb)
