@@ -26,3 +26,4 @@ target_link_libraries(filter_adaseg PRIVATE
   adaseg meshlab_common Qt5::Core Qt5::Gui Qt5::Widgets Qt5::OpenGL Qt5::Xml)
 target_link_options(filter_adaseg PRIVATE -Wl,--no-undefined)
 install(TARGETS filter_adaseg LIBRARY DESTINATION "${ADASEG_MESHLAB_PLUGIN_DIR}")
+install(FILES self_adaptive_segmentation.mlx DESTINATION share/adaseg)

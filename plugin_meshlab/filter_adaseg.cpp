@@ -198,9 +198,19 @@ bool FilterAdasegPlugin::applyFilter(QAction* action, MeshDocument& md,
     for (std::size_t i = 0; i < vertices.size(); ++i)
       for (int k = 0; k < 3; ++k) points(static_cast<Eigen::Index>(i), k) = vertices[i]->P()[k];
 
-    const adaseg::ProgressCallback progress = [cb](const std::string& stage, double fraction) {
+    // One bar over the whole run: the core reports each stage's fraction; the stages are
+    // counted as they come (about nine of them). MeshLab is called only when the percentage
+    // or the stage changes (meshlabserver prints every call).
+    std::string last_stage;
+    int stages_seen = 0, last_percent = -1;
+    const adaseg::ProgressCallback progress = [&, cb](const std::string& stage, double fraction) {
       if (!cb) return true;
-      const int percent = static_cast<int>(std::clamp(fraction, 0.0, 1.0) * 100.0);
+      if (stage != last_stage) ++stages_seen;
+      constexpr double kStages = 9;
+      const double done = (std::min<double>(stages_seen, kStages) - 1 + std::clamp(fraction, 0.0, 1.0)) / kStages;
+      const int percent = std::clamp(static_cast<int>(done * 100.0), 0, 99);
+      if (percent == last_percent && stage == last_stage) return true;
+      last_percent = percent, last_stage = stage;
       return cb(percent, ("Self-Adaptive Segmentation: " + stage).c_str());
     };
     const adaseg::Result r = adaseg::segment(points, params, progress);

@@ -55,6 +55,7 @@ target_compile_definitions(test_meshlab PRIVATE
   ADASEG_MESHLAB_SKIP_REASON="${ADASEG_MESHLAB_REASON}"
   ADASEG_MESHLAB_TOOLS="${CMAKE_CURRENT_SOURCE_DIR}/meshlab"
   ADASEG_SAMPLE_DIR="${PROJECT_SOURCE_DIR}/samples"
+  ADASEG_MESHLAB_EXAMPLE_MLX="${PROJECT_SOURCE_DIR}/plugin_meshlab/self_adaptive_segmentation.mlx"
   ADASEG_CLI="$<TARGET_FILE:adaseg_cli>")
 add_dependencies(test_meshlab adaseg_cli)
 

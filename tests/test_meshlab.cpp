@@ -103,9 +103,9 @@ Process meshlabserver(const fs::path& in, const fs::path& out, const fs::path& s
 // position. Found with these files: MeshLab 2020.09 keeps the vertex order of PLY and OFF
 // files (no merging or reordering on load, none on save), so the match is also by index; the
 // position match is kept so that a different loader would still be compared fairly.
-void expect_same_labels(const fs::path& input, const fs::path& d) {
-  write_script(d / "script.mlx");
-  const Process ml = meshlabserver(input, d / "meshlab.ply", d / "script.mlx", d / "meshlab.log");
+void expect_same_labels(const fs::path& input, const fs::path& d, fs::path script = {}) {
+  if (script.empty()) write_script(script = d / "script.mlx");
+  const Process ml = meshlabserver(input, d / "meshlab.ply", script, d / "meshlab.log");
   ASSERT_EQ(ml.code(), 0) << ml.output;
   EXPECT_THAT(ml.output, HasSubstr("segments")) << "the filter's log should name the segment count";
   const Process cli = run(quoted(ADASEG_CLI) + " segment " + quoted(input) + " -o " + quoted(d / "cli.ply") +
@@ -176,7 +176,9 @@ class MeshLabServer : public testing::Test {
 };
 
 TEST_F(MeshLabServer, PointCloudLabelsEqualTheCommandLines) {
-  expect_same_labels(ADASEG_SAMPLE_DIR "/primitives.ply", work_dir("point_cloud"));
+  // With the example script the README shows.
+  expect_same_labels(ADASEG_SAMPLE_DIR "/primitives.ply", work_dir("point_cloud"),
+                     ADASEG_MESHLAB_EXAMPLE_MLX);
 }
 
 TEST_F(MeshLabServer, MeshLabelsEqualTheCommandLines) {
