@@ -25,5 +25,5 @@ target_compile_definitions(filter_adaseg PRIVATE MESHLAB_SCALAR=float)
 target_link_libraries(filter_adaseg PRIVATE
   adaseg meshlab_common Qt5::Core Qt5::Gui Qt5::Widgets Qt5::OpenGL Qt5::Xml)
 target_link_options(filter_adaseg PRIVATE -Wl,--no-undefined)
-install(TARGETS filter_adaseg LIBRARY DESTINATION "${ADASEG_MESHLAB_PLUGIN_DIR}")
-install(FILES self_adaptive_segmentation.mlx DESTINATION share/adaseg)
+install(TARGETS filter_adaseg LIBRARY DESTINATION "${ADASEG_MESHLAB_PLUGIN_DIR}" COMPONENT meshlab)
+install(FILES self_adaptive_segmentation.mlx DESTINATION share/adaseg COMPONENT meshlab)

@@ -35,32 +35,38 @@ if(ADASEG_BUILD_CLI)
   add_dependencies(test_cli adaseg_cli)
 endif()
 
-# The MeshLab filter in the real meshlabserver and meshlab (tests/meshlab/). Built and
-# registered always: without the plugin every test reports itself skipped, with the reason.
-# They share one lock: several xvfb-run -a at once can race for a display number.
-add_executable(test_meshlab test_meshlab.cpp)
-target_link_libraries(test_meshlab PRIVATE adaseg GTest::gmock GTest::gtest_main)
-target_compile_definitions(test_meshlab PRIVATE
-  ADASEG_DATA_DIR="${ADASEG_DATA_DIR}"
-  ADASEG_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
-gtest_discover_tests(test_meshlab DISCOVERY_TIMEOUT 60 PROPERTIES RESOURCE_LOCK meshlab_xvfb TIMEOUT 600)
+# The MeshLab filter in the real meshlabserver and meshlab (tests/meshlab/). Registered
+# whether or not the plugin is built: without it every test reports itself skipped, with the reason.
 if(ADASEG_WITH_MESHLAB)
   set(adaseg_meshlab_plugin "$<TARGET_FILE:filter_adaseg>")
-  add_dependencies(test_meshlab filter_adaseg)
 else()
   set(adaseg_meshlab_plugin "")
 endif()
-target_compile_definitions(test_meshlab PRIVATE
-  ADASEG_MESHLAB_PLUGIN="${adaseg_meshlab_plugin}"
-  ADASEG_MESHLAB_SKIP_REASON="${ADASEG_MESHLAB_REASON}"
-  ADASEG_MESHLAB_TOOLS="${CMAKE_CURRENT_SOURCE_DIR}/meshlab"
-  ADASEG_SAMPLE_DIR="${PROJECT_SOURCE_DIR}/samples"
-  ADASEG_MESHLAB_EXAMPLE_MLX="${PROJECT_SOURCE_DIR}/plugin_meshlab/self_adaptive_segmentation.mlx"
-  ADASEG_CLI="$<TARGET_FILE:adaseg_cli>")
-add_dependencies(test_meshlab adaseg_cli)
+# The headless tests compare with the command line, so they come with it.
+if(ADASEG_BUILD_CLI)
+  # They share one lock: several xvfb-run -a at once can race for a display number.
+  add_executable(test_meshlab test_meshlab.cpp)
+  target_link_libraries(test_meshlab PRIVATE adaseg GTest::gmock GTest::gtest_main)
+  target_compile_definitions(test_meshlab PRIVATE
+    ADASEG_DATA_DIR="${ADASEG_DATA_DIR}"
+    ADASEG_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  gtest_discover_tests(test_meshlab DISCOVERY_TIMEOUT 60 PROPERTIES RESOURCE_LOCK meshlab_xvfb TIMEOUT 600)
+  target_compile_definitions(test_meshlab PRIVATE
+    ADASEG_MESHLAB_PLUGIN="${adaseg_meshlab_plugin}"
+    ADASEG_MESHLAB_SKIP_REASON="${ADASEG_MESHLAB_REASON}"
+    ADASEG_MESHLAB_TOOLS="${CMAKE_CURRENT_SOURCE_DIR}/meshlab"
+    ADASEG_SAMPLE_DIR="${PROJECT_SOURCE_DIR}/samples"
+    ADASEG_MESHLAB_EXAMPLE_MLX="${PROJECT_SOURCE_DIR}/plugin_meshlab/self_adaptive_segmentation.mlx"
+    ADASEG_CLI="$<TARGET_FILE:adaseg_cli>")
+  add_dependencies(test_meshlab adaseg_cli)
+  if(ADASEG_WITH_MESHLAB)
+    add_dependencies(test_meshlab filter_adaseg)
+  endif()
+endif()
 
 # The GUI: opens Filters > Segmentation in meshlab under Xvfb with xdotool and keeps a
-# screenshot in build/artifacts/meshlab_filters_menu.png. Exit code 77: skipped (reason printed).
+# screenshot in build/artifacts/meshlab_filters_menu.png, applies the filter from its dialog
+# (build/artifacts/meshlab_segmented.png). Exit code 77: skipped (reason printed).
 add_test(NAME meshlab_gui_filters_menu
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/meshlab/gui-test"
           "${CMAKE_CURRENT_BINARY_DIR}/tmp/meshlab-gui" "${adaseg_meshlab_plugin}"
