@@ -3,6 +3,7 @@
 // labels it stores in per-vertex quality must equal the command line's labels on the same
 // file, and a layer without vertices must give the filter's error message, not a crash.
 // Every test is skipped, saying why, when the plugin was not built or MeshLab/Xvfb is absent.
+#include "adaseg/colours.hpp"
 #include "adaseg/io/read_point_cloud.hpp"
 
 #include <gmock/gmock.h>
@@ -11,7 +12,9 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -138,6 +141,93 @@ void expect_same_labels(const fs::path& input, const fs::path& d, fs::path scrip
   testing::Test::RecordProperty("vertices_in_same_order", std::to_string(same_order));
 }
 
+// The faces of a binary little-endian PLY as VCG writes it with -m fc fq: per face a vertex
+// index list (uchar count, int indices), then red, green, blue, alpha (uchar) and quality
+// (float). Only that layout is read; anything else fails the test.
+struct Face {
+  std::vector<int> vertices;
+  std::array<int, 3> rgb;
+  float quality;
+};
+std::vector<Face> read_vcg_ply_faces(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line, header;
+  std::size_t vertices = 0, faces = 0, vertex_bytes = 0;
+  std::vector<std::string> face_props;
+  bool in_face = false;
+  while (std::getline(in, line) && line != "end_header") {
+    std::istringstream l(line);
+    std::string word, type;
+    l >> word;
+    if (word == "element") {
+      std::string name;
+      std::size_t n;
+      l >> name >> n;
+      in_face = name == "face";
+      (in_face ? faces : vertices) = n;
+    } else if (word == "property") {
+      l >> type;
+      if (in_face) {
+        std::string rest, name;
+        std::getline(l, rest);
+        face_props.push_back(type + rest);
+      } else {
+        vertex_bytes += type == "float" || type == "int" ? 4 : type == "double" ? 8 : 1;
+      }
+    }
+  }
+  const std::vector<std::string> expected = {"list uchar int vertex_indices", "uchar red", "uchar green",
+                                             "uchar blue", "uchar alpha", "float quality"};
+  if (face_props != expected) {
+    ADD_FAILURE() << path << ": unexpected face properties";
+    return {};
+  }
+  in.seekg(static_cast<std::streamoff>(vertices * vertex_bytes), std::ios::cur);
+  std::vector<Face> out(faces);
+  for (Face& f : out) {
+    std::uint8_t n = 0, c[4];
+    in.read(reinterpret_cast<char*>(&n), 1);
+    f.vertices.resize(n);
+    in.read(reinterpret_cast<char*>(f.vertices.data()), 4 * n);
+    in.read(reinterpret_cast<char*>(c), 4);
+    in.read(reinterpret_cast<char*>(&f.quality), 4);
+    f.rgb = {c[0], c[1], c[2]};
+  }
+  if (!in) ADD_FAILURE() << path << ": truncated";
+  return out;
+}
+
+// Each face's label (face quality) is the one most of its vertices carry (unassigned
+// vertices do not vote; a tie goes to the smaller label; -1 without votes), and its colour is
+// that label's colour.
+void expect_face_labels(const fs::path& mesh, const fs::path& d) {
+  const fs::path out = d / "faces.ply";
+  const Process ml = run("xvfb-run -a -s '-screen 0 640x480x24' " + quoted(prefix() / "bin/meshlabserver") + " -i " +
+                             quoted(mesh) + " -o " + quoted(out) + " -m vc vq fc fq -s " + quoted(d / "script.mlx"),
+                         d / "faces.log");
+  ASSERT_EQ(ml.code(), 0) << ml.output;
+  const adaseg::PointCloud cloud = adaseg::read_point_cloud(out);
+  const adaseg::PointProperty* quality = cloud.find_property("quality");
+  ASSERT_NE(quality, nullptr);
+  const std::vector<Face> faces = read_vcg_ply_faces(out);
+  ASSERT_FALSE(faces.empty());
+  std::size_t wrong = 0;
+  std::map<int, std::size_t> face_segments;
+  for (const Face& f : faces) {
+    ++face_segments[static_cast<int>(f.quality)];
+    std::map<int, int> votes;
+    for (int v : f.vertices)
+      if (const int l = static_cast<int>(quality->values.at(static_cast<std::size_t>(v))); l >= 0) ++votes[l];
+    int expected = -1, best = 0;
+    for (const auto& [label, n] : votes)
+      if (n > best) expected = label, best = n;
+    const adaseg::Rgb c = adaseg::segment_colour(expected);
+    if (static_cast<int>(f.quality) != expected || f.rgb != std::array<int, 3>{c[0], c[1], c[2]}) ++wrong;
+  }
+  EXPECT_EQ(wrong, 0u) << "of " << faces.size() << " faces";
+  EXPECT_GT(face_segments.size(), 1u) << "every face has the same label";
+}
+
 // A closed box surface on an n x n x n lattice, each lattice point once, as an OFF mesh.
 void write_box_off(const fs::path& path, int n) {
   std::map<std::array<int, 3>, int> index;
@@ -185,12 +275,15 @@ TEST_F(MeshLabServer, MeshLabelsEqualTheCommandLines) {
   const fs::path d = work_dir("box_mesh");
   write_box_off(d / "box.off", 12);
   expect_same_labels(d / "box.off", d);
+  expect_face_labels(d / "box.off", d);
 }
 
 TEST_F(MeshLabServer, SharedMeshLabelsEqualTheCommandLines) {
   const fs::path mesh = fs::path(ADASEG_DATA_DIR) / "psb/off/1.off";
   if (!fs::exists(mesh)) GTEST_SKIP() << "shared data missing: " << mesh;
-  expect_same_labels(mesh, work_dir("psb_1"));
+  const fs::path d = work_dir("psb_1");
+  expect_same_labels(mesh, d);
+  expect_face_labels(mesh, d);
 }
 
 TEST_F(MeshLabServer, EmptyLayerGivesTheFiltersErrorNotACrash) {
