@@ -1,7 +1,8 @@
 // The MeshLab filter inside the real, headless meshlabserver (Debian 12's MeshLab 2020.09):
 // a private prefix (tests/meshlab/make-prefix) loads the plugin from the build tree; the
 // labels it stores in per-vertex quality must equal the command line's labels on the same
-// file, and a layer without vertices must give the filter's error message, not a crash.
+// file, each face must carry its vertices' majority label and its colour, and a layer
+// without vertices (or a sigma the core refuses) must give the filter's message, not a crash.
 // Every test is skipped, saying why, when the plugin was not built or MeshLab/Xvfb is absent.
 #include "adaseg/colours.hpp"
 #include "adaseg/io/read_point_cloud.hpp"
