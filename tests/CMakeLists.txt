@@ -26,6 +26,8 @@ adaseg_add_test(test_normals)
 adaseg_add_test(test_curvature)
 adaseg_add_test(test_region_growing)
 adaseg_add_test(test_metrics)
+adaseg_add_test(test_benchmark_metrics)
+adaseg_add_test(test_baselines)
 adaseg_add_test(test_segment)
 
 # The command line, run as a user runs it

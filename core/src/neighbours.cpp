@@ -113,6 +113,39 @@ double NeighbourIndex::nearest_distance_where(
   return result.found ? std::sqrt(result.best) : std::numeric_limits<double>::infinity();
 }
 
+bool NeighbourIndex::nearest_where(const double* query,
+                                   const std::function<bool(std::uint32_t)>& accept,
+                                   std::uint32_t& index, double* distance) const {
+  NearestWhere result{accept};
+  tree_->tree.findNeighbors(result, query, nanoflann::SearchParams());
+  if (distance) *distance = result.found ? std::sqrt(result.best) : std::numeric_limits<double>::infinity();
+  if (result.found) index = result.best_index;
+  return result.found;
+}
+
+void NeighbourIndex::nearest_k(const double* query, std::size_t k,
+                               std::vector<std::uint32_t>& out) const {
+  const std::size_t n = static_cast<std::size_t>(points_.rows());
+  k = std::min(k, n);
+  out.resize(k);
+  if (k == 0) return;
+  std::vector<double> squared(k);
+  nanoflann::KNNResultSet<double, std::uint32_t> result(k);
+  result.init(out.data(), squared.data());
+  tree_->tree.findNeighbors(result, query, nanoflann::SearchParams());
+  out.resize(result.size());
+  squared.resize(result.size());
+  // Ties in a deterministic order whatever the tree's traversal.
+  std::vector<std::size_t> order(out.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return squared[a] < squared[b] || (squared[a] == squared[b] && out[a] < out[b]);
+  });
+  std::vector<std::uint32_t> sorted(out.size());
+  for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = out[order[i]];
+  out.swap(sorted);
+}
+
 double Neighbourhoods::mean_size() const {
   const std::size_t n = point_count();
   return n ? static_cast<double>(indices.size()) / static_cast<double>(n) : 0.0;

@@ -31,6 +31,13 @@ class NeighbourIndex {
   // Distance from query to the nearest point for which accept(index) holds; infinity if none.
   double nearest_distance_where(const double* query,
                                 const std::function<bool(std::uint32_t)>& accept) const;
+  // The nearest point for which accept(index) holds, its distance in *distance (when given);
+  // returns false (and *distance = infinity) when there is none.
+  bool nearest_where(const double* query, const std::function<bool(std::uint32_t)>& accept,
+                     std::uint32_t& index, double* distance = nullptr) const;
+  // The k nearest points to query (fewer when the cloud is smaller), nearest first, query's
+  // own point included when it is one of the points; equal distances by index.
+  void nearest_k(const double* query, std::size_t k, std::vector<std::uint32_t>& out) const;
 
  private:
   struct Tree;
