@@ -22,6 +22,8 @@ import numpy as np
 from . import _core
 from ._core import Cancelled, InputError, __version__
 from ._estimator import SelfAdaptiveSegmentation
+from ._evaluation import (consistency_error, density_peaks, evaluate, hamming_distance,
+                          match_parts, rand_index, region_growing_rabbani)
 from ._params import DEFAULT_SIGMA
 from ._segment import Analysis, Segmentation, analyse, segment
 from .io import read, read_las, write
@@ -30,7 +32,8 @@ __all__ = [
     "segment", "analyse", "Segmentation", "Analysis", "SelfAdaptiveSegmentation",
     "read", "write", "read_las", "adjusted_rand_index", "segment_colour", "segment_colours",
     "primitives_scene", "crease", "have_ceres", "Cancelled", "InputError", "DEFAULT_SIGMA",
-    "MIN_POINTS", "__version__",
+    "MIN_POINTS", "__version__", "rand_index", "hamming_distance", "consistency_error",
+    "match_parts", "evaluate", "region_growing_rabbani", "density_peaks",
 ]
 
 #: The fewest finite points segment() accepts.

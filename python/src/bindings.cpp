@@ -8,6 +8,8 @@
 // and is raised again once the core has returned.
 #include "convert.hpp"
 
+#include "adaseg/baselines/density_peaks.hpp"
+#include "adaseg/baselines/region_growing_rabbani.hpp"
 #include "adaseg/colours.hpp"
 #include "adaseg/metrics.hpp"
 #include "adaseg/normals.hpp"
@@ -256,6 +258,18 @@ std::vector<int> int_labels(const py::array_t<std::int32_t, py::array::c_style |
   return std::vector<int>(a.data(), a.data() + a.size());
 }
 
+using LabelArray = py::array_t<std::int32_t, py::array::c_style | py::array::forcecast>;
+using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// An (N, 3) array copied into the core's Points (the baselines take a plain matrix).
+adaseg::Points copy_points(const DoubleArray& a) {
+  if (a.ndim() != 2 || a.shape(1) != 3)
+    throw py::value_error("points must have shape (N, 3); got shape " + shape_text(a));
+  adaseg::Points p(static_cast<Eigen::Index>(a.shape(0)), 3);
+  std::copy(a.data(), a.data() + a.size(), p.data());
+  return p;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -453,6 +467,99 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("truth"), py::arg("labels"));
 
+
+  m.def(
+      "rand_index",
+      [](const LabelArray& truth, const LabelArray& labels) {
+        return adaseg::rand_index(int_labels(truth, "truth"), int_labels(labels, "labels"));
+      },
+      py::arg("truth"), py::arg("labels"));
+  m.def(
+      "hamming_distance",
+      [](const LabelArray& truth, const LabelArray& labels, const DoubleArray& weights) {
+        if (weights.ndim() != 1)
+          throw py::value_error("weights must be one-dimensional; got shape " + shape_text(weights));
+        const std::vector<double> w(weights.data(), weights.data() + weights.size());
+        const adaseg::Hamming h =
+            adaseg::hamming_distance(int_labels(truth, "truth"), int_labels(labels, "labels"), w);
+        return py::make_tuple(h.missing, h.false_alarm, h.distance);
+      },
+      py::arg("truth"), py::arg("labels"), py::arg("weights"));
+  m.def(
+      "consistency_error",
+      [](const LabelArray& truth, const LabelArray& labels) {
+        const adaseg::ConsistencyError e =
+            adaseg::consistency_error(int_labels(truth, "truth"), int_labels(labels, "labels"));
+        return py::make_tuple(e.global, e.local);
+      },
+      py::arg("truth"), py::arg("labels"));
+  m.def(
+      "match_parts",
+      [](const LabelArray& truth, const LabelArray& labels, double share) {
+        const adaseg::PartMatching r =
+            adaseg::match_parts(int_labels(truth, "truth"), int_labels(labels, "labels"), share);
+        py::dict out;
+        out["accuracy"] = r.accuracy;
+        out["over_segmented"] = r.over_segmented;
+        out["under_segmented"] = r.under_segmented;
+        out["part_value"] = r.part_value;
+        out["part_segment"] = r.part_segment;
+        return out;
+      },
+      py::arg("truth"), py::arg("labels"), py::arg("share"));
+  m.def(
+      "region_growing_rabbani",
+      [](const DoubleArray& points, std::size_t normal_neighbours, std::size_t growing_neighbours,
+         double angle_degrees, double curvature_threshold, std::size_t min_cluster_size, int threads) {
+        adaseg::Points p = copy_points(points);
+        adaseg::RabbaniParams params;
+        params.normal_neighbours = normal_neighbours;
+        params.growing_neighbours = growing_neighbours;
+        params.angle_degrees = angle_degrees;
+        params.curvature_threshold = curvature_threshold;
+        params.min_cluster_size = min_cluster_size;
+        params.threads = threads;
+        adaseg::RabbaniResult r;
+        {
+          py::gil_scoped_release release;
+          r = adaseg::region_growing_rabbani(p, params);
+        }
+        py::dict out;
+        out["labels"] = to_array(std::move(r.labels));
+        out["n_segments"] = r.segment_count;
+        out["normals"] = to_array(std::move(r.normals));
+        out["curvature"] = to_array(std::move(r.curvature));
+        return out;
+      },
+      py::arg("points"), py::arg("normal_neighbours"), py::arg("growing_neighbours"),
+      py::arg("angle_degrees"), py::arg("curvature_threshold"), py::arg("min_cluster_size"),
+      py::arg("threads"));
+  m.def(
+      "density_peaks",
+      [](const DoubleArray& points, double cutoff, std::size_t centres, const std::string& kernel,
+         int threads) {
+        adaseg::Points p = copy_points(points);
+        adaseg::DensityPeaksParams params;
+        params.cutoff = cutoff;
+        params.centres = centres;
+        if (kernel == "gaussian") params.kernel = adaseg::DensityKernel::Gaussian;
+        else if (kernel == "cutoff") params.kernel = adaseg::DensityKernel::Cutoff;
+        else throw py::value_error("kernel must be 'gaussian' or 'cutoff'; got '" + kernel + "'");
+        params.threads = threads;
+        adaseg::DensityPeaksResult r;
+        {
+          py::gil_scoped_release release;
+          r = adaseg::density_peaks(p, params);
+        }
+        py::dict out;
+        out["labels"] = to_array(std::move(r.labels));
+        out["centres"] = to_array(std::move(r.centres));
+        out["density"] = to_array(std::move(r.density));
+        out["delta"] = to_array(std::move(r.delta));
+        out["nearest_denser"] = to_array(std::move(r.nearest_denser));
+        return out;
+      },
+      py::arg("points"), py::arg("cutoff"), py::arg("centres"), py::arg("kernel"), py::arg("threads"));
   m.def(
       "segment_colour",
       [](int label) {

@@ -1,0 +1,79 @@
+"""scripts/evaluate on a small data folder (one maize plant subsampled to 2000 points and the
+flame set), and the bound metrics and baselines."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import adaseg
+
+ROOT = Path(__file__).resolve().parents[2]
+DATA = ROOT.parent / "shared" / "data"
+
+
+def test_metrics_bound():
+    truth = [0, 0, 0, 1, 1, 1]
+    labels = [0, 0, 1, 1, 2, 2]
+    # Worked out in tests/test_benchmark_metrics.cpp.
+    assert adaseg.consistency_error(truth, labels) == pytest.approx({"gce": 1 / 6, "lce": 1 / 6})
+    assert adaseg.rand_index([0, 0, 1, 1], [0, 0, 0, 1]) == pytest.approx(0.5)
+    h = adaseg.hamming_distance([0, 0, 0, 1], [0, 0, 1, 1], weights=[1, 1, 6, 2])
+    assert h["missing"] == pytest.approx(0.2) and h["false_alarm"] == pytest.approx(0.2)
+    m = adaseg.match_parts([0, 0, 1, 1], [5, 5, 7, 7])
+    assert m["accuracy"] == 1.0 and m["over_segmented"] == 0 and m["under_segmented"] == 0
+    row = adaseg.evaluate(truth, labels)
+    assert row["n_segments"] == 3 and row["ari"] < 1
+    with pytest.raises(ValueError):
+        adaseg.rand_index([0, 1], [0])
+    with pytest.raises(ValueError):
+        adaseg.hamming_distance([0, 1], [0, 1], weights=[1])
+
+
+def test_baselines_bound():
+    points, parts = adaseg.crease(3000, 60.0, 0.0, 2)
+    r = adaseg.region_growing_rabbani(points)
+    assert r["n_segments"] == 2 and r["labels"].shape == (3000,)
+    assert adaseg.adjusted_rand_index(parts, r["labels"]) > 0.9
+    rng = np.random.default_rng(1)
+    blobs = np.vstack([rng.normal(0, 1, (200, 3)), rng.normal(0, 1, (200, 3)) + [20, 0, 0]])
+    d = adaseg.density_peaks(blobs, cutoff=1.0, centres=2)
+    assert adaseg.adjusted_rand_index(np.repeat([0, 1], 200), d["labels"]) == 1.0
+    with pytest.raises(ValueError):
+        adaseg.density_peaks(blobs, cutoff=1.0, centres=2, kernel="box")
+    with pytest.raises(ValueError):
+        adaseg.density_peaks(blobs, cutoff=0.0, centres=2)
+
+
+def test_evaluate_script_on_a_small_folder(tmp_path):
+    plant = DATA / "maize" / "maize_28.2.23_1.ply"
+    flame = DATA / "clustering2d" / "flame.txt"
+    if not plant.exists() or not flame.exists():
+        pytest.fail(f"the shared data is missing: needs {plant} and {flame}")
+    pytest.importorskip("matplotlib")
+    cloud = adaseg.read(str(plant))
+    keep = np.sort(np.random.default_rng(0).choice(len(cloud["positions"]), 2000, replace=False))
+    data = tmp_path / "data"
+    (data / "maize").mkdir(parents=True)
+    (data / "clustering2d").mkdir()
+    with open(data / "maize" / "small.ply", "w") as f:
+        f.write("ply\nformat ascii 1.0\nelement vertex 2000\nproperty double x\nproperty double y\n"
+                "property double z\nproperty int label\nend_header\n")
+        for p, l in zip(cloud["positions"][keep], np.asarray(cloud["label"])[keep].astype(int)):
+            f.write(f"{float(p[0])!r} {float(p[1])!r} {float(p[2])!r} {int(l)}\n")
+    (data / "clustering2d" / "flame.txt").write_text(flame.read_text())
+    out = tmp_path / "out"
+    subprocess.run([sys.executable, str(ROOT / "scripts" / "evaluate"), str(data), "--output",
+                    str(out), "--quick"], check=True, timeout=600)
+    text = (out / "results.md").read_text(encoding="utf-8")
+    assert "## small: 2000 points" in text
+    for method in ("ours (σ", "Rabbani (PCL tutorial)", "Rabbani (grid best", "density peaks"):
+        assert method in text
+    assert "noise of 0.3%" in text and "noise of 0.6%" in text
+    assert "## Overall" in text and "Princeton" in text
+    for name in ("small.png", "sigma_sweep.png", "decision_graph_flame.png"):
+        assert (out / "figures" / name).stat().st_size > 1000, name
+    assert not (out / "figures" / "decision_graph_aggregation.png").exists()
