@@ -1019,3 +1019,26 @@ TEST(ReadPointCloud, ExtensionsAreCaseInsensitive) {
   write_file(dir + "/p.XYZ", "1 2 3\n");
   EXPECT_EQ(adaseg::read_point_cloud(dir + "/p.XYZ").size(), 1u);
 }
+
+TEST(ReadOffWithFaces, FacesInFileOrder) {
+  // A square as two triangles and a quad on top of it, in that order.
+  const std::string path = write_file(test_dir() + "/faces.off",
+                                      "OFF\n5 3 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n"
+                                      "3 0 1 2\n3 0 2 3\n4 0 1 4 3\n");
+  const adaseg::MeshWithFaces mesh = adaseg::read_off_with_faces(path);
+  EXPECT_EQ(mesh.vertices.size(), 5u);
+  ASSERT_EQ(mesh.faces.size(), 3u);
+  EXPECT_EQ(mesh.faces.offsets, (std::vector<std::uint64_t>{0, 3, 6, 10}));
+  EXPECT_EQ(mesh.faces.indices, (std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3, 0, 1, 4, 3}));
+}
+
+TEST(ReadOffWithFaces, PrincetonModelHasOneFacePerSegLine) {
+  const std::string off = std::string(ADASEG_DATA_DIR) + "/psb/off/1.off";
+  const std::string seg = std::string(ADASEG_DATA_DIR) + "/psb/seg/1/1_0.seg";
+  ASSERT_TRUE(std::filesystem::exists(off) && std::filesystem::exists(seg))
+      << "needs the shared data: " << off << " and " << seg;
+  const adaseg::MeshWithFaces mesh = adaseg::read_off_with_faces(off);
+  const std::string labels = read_bytes(seg);
+  EXPECT_EQ(mesh.faces.size(), static_cast<std::size_t>(std::count(labels.begin(), labels.end(), '\n')));
+  EXPECT_EQ(mesh.faces.indices.size(), 3 * mesh.faces.size());
+}

@@ -57,6 +57,39 @@ def read(path: PathLike) -> Dict[str, np.ndarray]:
     return out
 
 
+def read_off_mesh(path: PathLike) -> Dict[str, Any]:
+    """Reads an OFF mesh with its faces: ``{"positions": (N, 3) float64, "faces": (F, 3) int64
+    for a triangle mesh, else a list of index arrays}``, faces in file order. Errors as
+    :func:`read`."""
+    raw = _path(path)
+    if not os.path.exists(raw):
+        raise FileNotFoundError(errno.ENOENT, os.strerror(errno.ENOENT), os.fsdecode(raw))
+    positions, offsets, indices = _io_module().read_off_faces(raw)
+    offsets = np.asarray(offsets, dtype=np.int64)
+    indices = np.asarray(indices, dtype=np.int64)
+    sizes = np.diff(offsets)
+    if sizes.size and np.all(sizes == 3):
+        faces: Any = indices.reshape(-1, 3)
+    else:
+        faces = [indices[offsets[f]:offsets[f + 1]] for f in range(sizes.size)]
+    return {"positions": positions, "faces": faces}
+
+
+def read_seg(path: PathLike) -> np.ndarray:
+    """Reads a Princeton benchmark .seg file: one integer label per face, in face order."""
+    values = []
+    with open(path, encoding="ascii") as f:
+        for number, line in enumerate(f, 1):
+            text = line.strip()
+            if not text:
+                continue
+            try:
+                values.append(int(text))
+            except ValueError:
+                raise ValueError(f"{os.fsdecode(path)}: line {number}: {text!r} is not an integer") from None
+    return np.asarray(values, dtype=np.int32)
+
+
 def _field_array(name: str, values: Any, n: int) -> np.ndarray:
     if not name or any(c.isspace() for c in name) or not name.isprintable():
         raise ValueError(f"field name {name!r}: PLY property names are printable, without spaces")

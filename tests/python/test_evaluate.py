@@ -33,6 +33,20 @@ def test_metrics_bound():
         adaseg.hamming_distance([0, 1], [0, 1], weights=[1])
 
 
+def test_mesh_faces_and_seg(tmp_path):
+    off = tmp_path / "two.off"
+    off.write_text("OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n")
+    mesh = adaseg.read_off_mesh(off)
+    np.testing.assert_array_equal(mesh["faces"], [[0, 1, 2], [0, 2, 3]])
+    assert mesh["positions"].shape == (4, 3)
+    seg = tmp_path / "two.seg"
+    seg.write_text("3\n5\n")
+    np.testing.assert_array_equal(adaseg.read_seg(seg), [3, 5])
+    seg.write_text("3\nx\n")
+    with pytest.raises(ValueError, match="line 2"):
+        adaseg.read_seg(seg)
+
+
 def test_baselines_bound():
     points, parts = adaseg.crease(3000, 60.0, 0.0, 2)
     r = adaseg.region_growing_rabbani(points)
@@ -65,6 +79,12 @@ def test_evaluate_script_on_a_small_folder(tmp_path):
         for p, l in zip(cloud["positions"][keep], np.asarray(cloud["label"])[keep].astype(int)):
             f.write(f"{float(p[0])!r} {float(p[1])!r} {float(p[2])!r} {int(l)}\n")
     (data / "clustering2d" / "flame.txt").write_text(flame.read_text())
+    # One Princeton model (the human, 1) with its human segmentations.
+    (data / "psb" / "off").mkdir(parents=True)
+    (data / "psb" / "seg" / "1").mkdir(parents=True)
+    (data / "psb" / "off" / "1.off").write_bytes((DATA / "psb" / "off" / "1.off").read_bytes())
+    for seg in (DATA / "psb" / "seg" / "1").glob("*.seg"):
+        (data / "psb" / "seg" / "1" / seg.name).write_bytes(seg.read_bytes())
     out = tmp_path / "out"
     subprocess.run([sys.executable, str(ROOT / "scripts" / "evaluate"), str(data), "--output",
                     str(out), "--quick"], check=True, timeout=600)
@@ -74,6 +94,7 @@ def test_evaluate_script_on_a_small_folder(tmp_path):
         assert method in text
     assert "noise of 0.3%" in text and "noise of 0.6%" in text
     assert "## Overall" in text and "Princeton" in text
+    assert "| Human (1) |" in text and "| **Overall** |" in text
     for name in ("small.png", "sigma_sweep.png", "decision_graph_flame.png"):
         assert (out / "figures" / name).stat().st_size > 1000, name
     assert not (out / "figures" / "decision_graph_aggregation.png").exists()

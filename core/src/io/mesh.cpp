@@ -40,11 +40,17 @@ using Mesh = OpenMesh::PolyMesh_ArrayKernelT<MeshTraits>;
 // Takes the vertices as the reader gives them and ignores the faces: no topology is built, so
 // OpenMesh neither spends time on it nor duplicates the vertices of non-manifold faces (which
 // ImporterT does, and which would add points that are not in the file).
+// With keep_faces, the faces' vertex indices are recorded as read, in file order.
 class VertexImporter : public OpenMesh::IO::ImporterT<Mesh> {
  public:
-  explicit VertexImporter(Mesh& mesh) : OpenMesh::IO::ImporterT<Mesh>(mesh) {}
-  OpenMesh::FaceHandle add_face(const VHandles&) override {
+  explicit VertexImporter(Mesh& mesh, MeshFaces* keep_faces = nullptr)
+      : OpenMesh::IO::ImporterT<Mesh>(mesh), keep_(keep_faces) {}
+  OpenMesh::FaceHandle add_face(const VHandles& vertices) override {
     ++faces_;
+    if (keep_) {
+      for (const auto& v : vertices) keep_->indices.push_back(static_cast<std::uint32_t>(v.idx()));
+      keep_->offsets.push_back(keep_->indices.size());
+    }
     return OpenMesh::FaceHandle();
   }
   void add_face_texcoords(OpenMesh::FaceHandle, OpenMesh::VertexHandle,
@@ -55,6 +61,7 @@ class VertexImporter : public OpenMesh::IO::ImporterT<Mesh> {
   std::size_t faces() const { return faces_; }
 
  private:
+  MeshFaces* keep_;
   std::size_t faces_ = 0;
 };
 
@@ -81,14 +88,15 @@ class QuietOpenMesh {
 
 // Reads the file with OpenMesh. expected_vertices < 0: not known in advance.
 PointCloud import_vertices(const std::string& path, const char* format,
-                           long long expected_vertices, bool with_colours) {
+                           long long expected_vertices, bool with_colours,
+                           MeshFaces* faces = nullptr) {
   Mesh mesh;
   OpenMesh::IO::Options options;
   if (with_colours) {
     mesh.request_vertex_colors();
     options += OpenMesh::IO::Options::VertexColor;
   }
-  VertexImporter importer(mesh);
+  VertexImporter importer(mesh, faces);
   bool ok = false;
   {
     QuietOpenMesh quiet;
@@ -402,6 +410,20 @@ bool starts_with_solid(std::string_view text) {
 }
 
 }  // namespace
+
+MeshWithFaces read_off_with_faces(const std::string& path) {
+  const std::string text = detail::read_file_contents(path);
+  OffHeader header;
+  const std::uint64_t vertices = check_off(path, text, header);
+  MeshWithFaces mesh;
+  mesh.faces.offsets.assign(1, 0);
+  mesh.vertices = import_vertices(path, "OFF", static_cast<long long>(vertices), header.colours,
+                                  &mesh.faces);
+  const std::size_t n = mesh.vertices.size();
+  for (const std::uint32_t v : mesh.faces.indices)
+    if (v >= n) throw InputError(path + ": a face names vertex " + std::to_string(v) + " of " + std::to_string(n));
+  return mesh;
+}
 
 PointCloud read_off(const std::string& path) {
   const std::string text = detail::read_file_contents(path);

@@ -5,7 +5,9 @@
 
 #include "adaseg/point_cloud.hpp"
 
+#include <cstdint>
 #include <stdexcept>
+#include <vector>
 #include <string>
 #include <string_view>
 
@@ -32,6 +34,20 @@ PointCloud read_xyz(const std::string& path);
 PointCloud read_off(const std::string& path);
 PointCloud read_obj(const std::string& path);
 PointCloud read_stl(const std::string& path);
+
+// A mesh's faces as compressed rows: face f has the vertices indices[offsets[f]..offsets[f+1]),
+// in the file's face order (OpenMesh is handed them as read; no topology is built).
+struct MeshFaces {
+  std::vector<std::uint64_t> offsets;  // size faces + 1
+  std::vector<std::uint32_t> indices;
+  std::size_t size() const { return offsets.empty() ? 0 : offsets.size() - 1; }
+};
+struct MeshWithFaces {
+  PointCloud vertices;
+  MeshFaces faces;
+};
+// An OFF file's vertices (as read_off) and its faces.
+MeshWithFaces read_off_with_faces(const std::string& path);
 
 enum class PlyEncoding { BinaryLittleEndian, Ascii };
 
