@@ -18,6 +18,7 @@ set(ADASEG_CORE_SOURCES
   src/region_growing.cpp
   src/segment.cpp
   src/metrics.cpp
+  src/mesh_metrics.cpp
   src/baselines/region_growing_rabbani.cpp
   src/baselines/density_peaks.cpp
   src/synthetic.cpp

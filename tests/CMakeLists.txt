@@ -28,6 +28,7 @@ adaseg_add_test(test_region_growing)
 adaseg_add_test(test_metrics)
 adaseg_add_test(test_benchmark_metrics)
 adaseg_add_test(test_baselines)
+adaseg_add_test(test_mesh_metrics)
 adaseg_add_test(test_segment)
 
 # The command line, run as a user runs it
