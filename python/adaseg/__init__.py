@@ -22,7 +22,7 @@ import numpy as np
 from . import _core
 from ._core import Cancelled, InputError, __version__
 from ._estimator import SelfAdaptiveSegmentation
-from ._evaluation import (consistency_error, density_peaks, evaluate, hamming_distance,
+from ._evaluation import (consistency_error, cut_discrepancy, density_peaks, evaluate, hamming_distance,
                           match_parts, rand_index, region_growing_rabbani)
 from ._params import DEFAULT_SIGMA
 from ._segment import Analysis, Segmentation, analyse, segment
@@ -33,7 +33,7 @@ __all__ = [
     "read", "write", "read_las", "adjusted_rand_index", "segment_colour", "segment_colours",
     "primitives_scene", "crease", "have_ceres", "Cancelled", "InputError", "DEFAULT_SIGMA",
     "MIN_POINTS", "__version__", "rand_index", "hamming_distance", "consistency_error",
-    "match_parts", "evaluate", "region_growing_rabbani", "density_peaks", "read_off_mesh",
+    "match_parts", "cut_discrepancy", "evaluate", "region_growing_rabbani", "density_peaks", "read_off_mesh",
     "read_seg",
 ]
 

@@ -48,6 +48,15 @@ def consistency_error(truth: Any, labels: Any) -> Dict[str, float]:
     return {"gce": gce, "lce": lce}
 
 
+def cut_discrepancy(vertices: Any, faces: Any, truth: Any, labels: Any) -> float:
+    """Cut discrepancy of two labellings of a triangle mesh's faces: the mean geodesic distance
+    (along the mesh's edges) from each one's cut vertices to the other's cuts, both ways
+    summed, over the mesh's area-weighted average radius. 0 when neither has a cut, NaN when
+    only one has."""
+    t, l = _pair(truth, labels)
+    return _core.cut_discrepancy(_points(vertices), np.asarray(faces, dtype=np.int64), t, l)
+
+
 def match_parts(truth: Any, labels: Any, share: float = 0.1) -> Dict[str, Any]:
     """One-to-one (Hungarian) matching of segments to true parts: ``accuracy`` (matched
     elements over all; label -1 is never matched), ``over_segmented`` (parts split among >= 2

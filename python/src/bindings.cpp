@@ -11,6 +11,7 @@
 #include "adaseg/baselines/density_peaks.hpp"
 #include "adaseg/baselines/region_growing_rabbani.hpp"
 #include "adaseg/colours.hpp"
+#include "adaseg/mesh_metrics.hpp"
 #include "adaseg/metrics.hpp"
 #include "adaseg/normals.hpp"
 #include "adaseg/progress.hpp"
@@ -507,6 +508,27 @@ PYBIND11_MODULE(_core, m) {
         return out;
       },
       py::arg("truth"), py::arg("labels"), py::arg("share"));
+  m.def(
+      "cut_discrepancy",
+      [](const DoubleArray& vertices, const py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>& faces,
+         const LabelArray& truth, const LabelArray& labels) {
+        const adaseg::Points v = copy_points(vertices);
+        if (faces.ndim() != 2 || faces.shape(1) != 3)
+          throw py::value_error("faces must have shape (F, 3); got shape " + shape_text(faces));
+        adaseg::Triangles triangles(static_cast<std::size_t>(faces.shape(0)));
+        const std::int64_t* f = faces.data();
+        for (std::size_t i = 0; i < triangles.size(); ++i)
+          for (int k = 0; k < 3; ++k) {
+            const std::int64_t index = f[3 * i + static_cast<std::size_t>(k)];
+            if (index < 0 || index >= v.rows())
+              throw py::value_error("faces: vertex index " + std::to_string(index) + " out of range");
+            triangles[i][static_cast<std::size_t>(k)] = static_cast<std::uint32_t>(index);
+          }
+        const std::vector<int> t = int_labels(truth, "truth"), l = int_labels(labels, "labels");
+        py::gil_scoped_release release;
+        return adaseg::cut_discrepancy(v, triangles, t, l);
+      },
+      py::arg("vertices"), py::arg("faces"), py::arg("truth"), py::arg("labels"));
   m.def(
       "region_growing_rabbani",
       [](const DoubleArray& points, std::size_t normal_neighbours, std::size_t growing_neighbours,

@@ -47,6 +47,22 @@ def test_mesh_faces_and_seg(tmp_path):
         adaseg.read_seg(seg)
 
 
+def test_cut_discrepancy_bound():
+    # The strip of tests/test_mesh_metrics.cpp: cuts one unit apart, so CD * radius = 2.
+    vertices = np.array([[x, y, 0] for x in range(5) for y in range(2)], dtype=float)
+    faces = [f for x in range(4) for f in ([2 * x, 2 * x + 2, 2 * x + 3], [2 * x, 2 * x + 3, 2 * x + 1])]
+    split = lambda cut: np.repeat([0 if x < cut else 1 for x in range(4)], 2)
+    # Equal areas: the radius is the mean distance of the triangles' centres to (2, 0.5).
+    centres = vertices[np.asarray(faces)].mean(axis=1)
+    radius = np.linalg.norm(centres - [2, 0.5, 0], axis=1).mean()
+    cd = adaseg.cut_discrepancy(vertices, faces, split(2), split(3))
+    assert cd == pytest.approx(2 / radius)
+    assert adaseg.cut_discrepancy(vertices, faces, split(2), 5 - split(2)) == 0
+    assert np.isnan(adaseg.cut_discrepancy(vertices, faces, split(0), split(2)))
+    with pytest.raises(ValueError):
+        adaseg.cut_discrepancy(vertices, [[0, 1, 99]], [0], [0])
+
+
 def test_baselines_bound():
     points, parts = adaseg.crease(3000, 60.0, 0.0, 2)
     r = adaseg.region_growing_rabbani(points)
