@@ -18,6 +18,9 @@ set(ADASEG_CORE_SOURCES
   src/region_growing.cpp
   src/segment.cpp
   src/metrics.cpp
+  src/mesh_metrics.cpp
+  src/baselines/region_growing_rabbani.cpp
+  src/baselines/density_peaks.cpp
   src/synthetic.cpp
   src/io/read_point_cloud.cpp
   src/io/ply.cpp
@@ -74,7 +77,11 @@ if(ADASEG_BUILD_PCL_BENCHMARK AND PCL_FOUND)
   add_executable(adaseg_pcl_benchmark bench/pcl_region_growing.cpp)
   target_include_directories(adaseg_pcl_benchmark PRIVATE ${PCL_INCLUDE_DIRS})
   target_link_libraries(adaseg_pcl_benchmark PRIVATE adaseg ${PCL_LIBRARIES})
-  message(STATUS "PCL ${PCL_VERSION} found: building adaseg_pcl_benchmark")
+  # Our Rabbani region growing against pcl::RegionGrowing on the same normals.
+  add_executable(adaseg_pcl_rabbani_check bench/pcl_rabbani_check.cpp)
+  target_include_directories(adaseg_pcl_rabbani_check PRIVATE ${PCL_INCLUDE_DIRS})
+  target_link_libraries(adaseg_pcl_rabbani_check PRIVATE adaseg ${PCL_LIBRARIES})
+  message(STATUS "PCL ${PCL_VERSION} found: building adaseg_pcl_benchmark and adaseg_pcl_rabbani_check")
 elseif(ADASEG_BUILD_PCL_BENCHMARK)
   message(STATUS "PCL not found: adaseg_pcl_benchmark (benchmark-only comparison) not built")
 endif()
