@@ -1020,24 +1020,41 @@ TEST(ReadPointCloud, ExtensionsAreCaseInsensitive) {
   EXPECT_EQ(adaseg::read_point_cloud(dir + "/p.XYZ").size(), 1u);
 }
 
-TEST(ReadOffWithFaces, FacesInFileOrder) {
+TEST(ReadMeshWithFaces, OffFacesInFileOrder) {
   // A square as two triangles and a quad on top of it, in that order.
   const std::string path = write_file(test_dir() + "/faces.off",
                                       "OFF\n5 3 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n"
                                       "3 0 1 2\n3 0 2 3\n4 0 1 4 3\n");
-  const adaseg::MeshWithFaces mesh = adaseg::read_off_with_faces(path);
+  const adaseg::MeshWithFaces mesh = adaseg::read_mesh_with_faces(path);
   EXPECT_EQ(mesh.vertices.size(), 5u);
   ASSERT_EQ(mesh.faces.size(), 3u);
   EXPECT_EQ(mesh.faces.offsets, (std::vector<std::uint64_t>{0, 3, 6, 10}));
   EXPECT_EQ(mesh.faces.indices, (std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3, 0, 1, 4, 3}));
 }
 
-TEST(ReadOffWithFaces, PrincetonModelHasOneFacePerSegLine) {
+TEST(ReadMeshWithFaces, ObjAndStlFaces) {
+  const std::string dir = test_dir();
+  const std::string obj = write_file(dir + "/square.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n");
+  const adaseg::MeshWithFaces a = adaseg::read_mesh_with_faces(obj);
+  EXPECT_EQ(a.vertices.size(), 4u);
+  EXPECT_EQ(a.faces.indices, (std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3}));
+  const std::string stl = write_file(dir + "/square.stl",
+                                     "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\n"
+                                     "endloop\nendfacet\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 1 0\n"
+                                     "vertex 0 1 0\nendloop\nendfacet\nendsolid s\n");
+  const adaseg::MeshWithFaces b = adaseg::read_mesh_with_faces(stl);
+  EXPECT_EQ(b.vertices.size(), 4u) << "shared corners merged";
+  ASSERT_EQ(b.faces.size(), 2u);
+  EXPECT_EQ(b.faces.indices[0], b.faces.indices[3]) << "both triangles start at the same merged corner";
+  EXPECT_THROW(adaseg::read_mesh_with_faces(write_file(dir + "/cloud.xyz", "0 0 0\n")), adaseg::InputError);
+}
+
+TEST(ReadMeshWithFaces, PrincetonModelHasOneFacePerSegLine) {
   const std::string off = std::string(ADASEG_DATA_DIR) + "/psb/off/1.off";
   const std::string seg = std::string(ADASEG_DATA_DIR) + "/psb/seg/1/1_0.seg";
   ASSERT_TRUE(std::filesystem::exists(off) && std::filesystem::exists(seg))
       << "needs the shared data: " << off << " and " << seg;
-  const adaseg::MeshWithFaces mesh = adaseg::read_off_with_faces(off);
+  const adaseg::MeshWithFaces mesh = adaseg::read_mesh_with_faces(off);
   const std::string labels = read_bytes(seg);
   EXPECT_EQ(mesh.faces.size(), static_cast<std::size_t>(std::count(labels.begin(), labels.end(), '\n')));
   EXPECT_EQ(mesh.faces.indices.size(), 3 * mesh.faces.size());

@@ -26,14 +26,14 @@ from ._evaluation import (consistency_error, cut_discrepancy, density_peaks, eva
                           match_parts, rand_index, region_growing_rabbani)
 from ._params import DEFAULT_SIGMA
 from ._segment import Analysis, Segmentation, analyse, segment
-from .io import read, read_las, read_off_mesh, read_seg, write
+from .io import read, read_las, read_mesh, read_seg, write
 
 __all__ = [
     "segment", "analyse", "Segmentation", "Analysis", "SelfAdaptiveSegmentation",
     "read", "write", "read_las", "adjusted_rand_index", "segment_colour", "segment_colours",
     "primitives_scene", "crease", "have_ceres", "Cancelled", "InputError", "DEFAULT_SIGMA",
     "MIN_POINTS", "__version__", "rand_index", "hamming_distance", "consistency_error",
-    "match_parts", "cut_discrepancy", "evaluate", "region_growing_rabbani", "density_peaks", "read_off_mesh",
+    "match_parts", "cut_discrepancy", "evaluate", "region_growing_rabbani", "density_peaks", "read_mesh",
     "read_seg",
 ]
 

@@ -10,7 +10,7 @@ _Path = Union[str, bytes]
 def read(path: _Path) -> Tuple[npt.NDArray[Any], List[Tuple[str, npt.NDArray[Any]]]]:
     """(positions (N, 3) float32 or float64 as stored, [(property name, (N,) values)])."""
 
-def read_off_faces(path: _Path) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.uint64], npt.NDArray[np.uint32]]: ...
+def read_mesh_faces(path: _Path) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.uint64], npt.NDArray[np.uint32]]: ...
 def write(path: _Path, points: npt.NDArray[Any], fields: List[Tuple[str, npt.NDArray[Any]]],
           ascii: bool = False) -> None:
     """PLY: positions (float32 arrays as float, others as double) and 1-D fields of int8,

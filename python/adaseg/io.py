@@ -57,14 +57,14 @@ def read(path: PathLike) -> Dict[str, np.ndarray]:
     return out
 
 
-def read_off_mesh(path: PathLike) -> Dict[str, Any]:
-    """Reads an OFF mesh with its faces: ``{"positions": (N, 3) float64, "faces": (F, 3) int64
-    for a triangle mesh, else a list of index arrays}``, faces in file order. Errors as
-    :func:`read`."""
+def read_mesh(path: PathLike) -> Dict[str, Any]:
+    """Reads a mesh (.off, .obj, .stl) with its faces: ``{"positions": (N, 3) float64, "faces":
+    (F, 3) int64 for a triangle mesh, else a list of index arrays}``, faces in file order.
+    Errors as :func:`read`."""
     raw = _path(path)
     if not os.path.exists(raw):
         raise FileNotFoundError(errno.ENOENT, os.strerror(errno.ENOENT), os.fsdecode(raw))
-    positions, offsets, indices = _io_module().read_off_faces(raw)
+    positions, offsets, indices = _io_module().read_mesh_faces(raw)
     offsets = np.asarray(offsets, dtype=np.int64)
     indices = np.asarray(indices, dtype=np.int64)
     sizes = np.diff(offsets)

@@ -137,9 +137,9 @@ py::tuple read_cloud(const std::string& path) {
   return py::make_tuple(positions, properties);
 }
 
-py::tuple read_off_faces(const std::string& path) {
+py::tuple read_mesh_faces(const std::string& path) {
   adaseg::MeshWithFaces mesh;
-  run_io([&] { mesh = adaseg::read_off_with_faces(path); });
+  run_io([&] { mesh = adaseg::read_mesh_with_faces(path); });
   return py::make_tuple(to_array(std::move(mesh.vertices.positions)),
                         to_array(std::move(mesh.faces.offsets)), to_array(std::move(mesh.faces.indices)));
 }
@@ -189,8 +189,9 @@ PYBIND11_MODULE(_io, m) {
   input_error_type = py::object(py::module_::import("adaseg._core").attr("InputError")).release().ptr();
   m.def("read", &read_cloud, py::arg("path"),
         "read_point_cloud: (positions (N, 3) float32 or float64 as stored, [(name, values)]).");
-  m.def("read_off_faces", &read_off_faces, py::arg("path"),
-        "read_off_with_faces: (vertices (N, 3) float64, face offsets (F + 1,), face vertex indices).");
+  m.def("read_mesh_faces", &read_mesh_faces, py::arg("path"),
+        "read_mesh_with_faces (.off, .obj, .stl): (vertices (N, 3) float64, face offsets (F + 1,), "
+        "face vertex indices).");
   m.def("write", &write_cloud, py::arg("path"), py::arg("points"), py::arg("fields"), py::arg("ascii") = false,
         "write_ply: positions (float32 arrays are written as float, others as double) and 1-D "
         "fields of PLY scalar types.");

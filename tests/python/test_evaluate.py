@@ -36,7 +36,7 @@ def test_metrics_bound():
 def test_mesh_faces_and_seg(tmp_path):
     off = tmp_path / "two.off"
     off.write_text("OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n")
-    mesh = adaseg.read_off_mesh(off)
+    mesh = adaseg.read_mesh(off)
     np.testing.assert_array_equal(mesh["faces"], [[0, 1, 2], [0, 2, 3]])
     assert mesh["positions"].shape == (4, 3)
     seg = tmp_path / "two.seg"

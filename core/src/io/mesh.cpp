@@ -17,6 +17,8 @@
 #include <OpenMesh/Core/System/omstream.hh>
 
 #include <algorithm>
+#include <cctype>
+#include <filesystem>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -411,34 +413,22 @@ bool starts_with_solid(std::string_view text) {
 
 }  // namespace
 
-MeshWithFaces read_off_with_faces(const std::string& path) {
+namespace {
+
+PointCloud read_off_faces(const std::string& path, MeshFaces* faces) {
   const std::string text = detail::read_file_contents(path);
   OffHeader header;
   const std::uint64_t vertices = check_off(path, text, header);
-  MeshWithFaces mesh;
-  mesh.faces.offsets.assign(1, 0);
-  mesh.vertices = import_vertices(path, "OFF", static_cast<long long>(vertices), header.colours,
-                                  &mesh.faces);
-  const std::size_t n = mesh.vertices.size();
-  for (const std::uint32_t v : mesh.faces.indices)
-    if (v >= n) throw InputError(path + ": a face names vertex " + std::to_string(v) + " of " + std::to_string(n));
-  return mesh;
+  return import_vertices(path, "OFF", static_cast<long long>(vertices), header.colours, faces);
 }
 
-PointCloud read_off(const std::string& path) {
-  const std::string text = detail::read_file_contents(path);
-  OffHeader header;
-  const std::uint64_t vertices = check_off(path, text, header);
-  return import_vertices(path, "OFF", static_cast<long long>(vertices), header.colours);
-}
-
-PointCloud read_obj(const std::string& path) {
+PointCloud read_obj_faces(const std::string& path, MeshFaces* faces) {
   const std::string text = detail::read_file_contents(path);
   const std::uint64_t vertices = check_obj(path, text);
-  return import_vertices(path, "OBJ", static_cast<long long>(vertices), false);
+  return import_vertices(path, "OBJ", static_cast<long long>(vertices), false, faces);
 }
 
-PointCloud read_stl(const std::string& path) {
+PointCloud read_stl_faces(const std::string& path, MeshFaces* faces) {
   const std::string text = detail::read_file_contents(path);
   // OpenMesh's rule: binary when the size is exactly what the triangle count says.
   bool binary = false;
@@ -452,7 +442,28 @@ PointCloud read_stl(const std::string& path) {
   else
     check_binary_stl(path, text);
   // STL repeats shared vertices; OpenMesh merges equal ones, so the count is not known here.
-  return import_vertices(path, "STL", -1, false);
+  return import_vertices(path, "STL", -1, false, faces);
+}
+
+}  // namespace
+
+PointCloud read_off(const std::string& path) { return read_off_faces(path, nullptr); }
+PointCloud read_obj(const std::string& path) { return read_obj_faces(path, nullptr); }
+PointCloud read_stl(const std::string& path) { return read_stl_faces(path, nullptr); }
+
+MeshWithFaces read_mesh_with_faces(const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  MeshWithFaces mesh;
+  mesh.faces.offsets.assign(1, 0);
+  if (extension == ".off") mesh.vertices = read_off_faces(path, &mesh.faces);
+  else if (extension == ".obj") mesh.vertices = read_obj_faces(path, &mesh.faces);
+  else if (extension == ".stl") mesh.vertices = read_stl_faces(path, &mesh.faces);
+  else throw InputError(path + ": faces are read from .off, .obj and .stl files, not '" + extension + "'");
+  const std::size_t n = mesh.vertices.size();
+  for (const std::uint32_t v : mesh.faces.indices)
+    if (v >= n) throw InputError(path + ": a face names vertex " + std::to_string(v) + " of " + std::to_string(n));
+  return mesh;
 }
 
 }  // namespace adaseg

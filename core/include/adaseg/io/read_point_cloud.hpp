@@ -46,8 +46,9 @@ struct MeshWithFaces {
   PointCloud vertices;
   MeshFaces faces;
 };
-// An OFF file's vertices (as read_off) and its faces.
-MeshWithFaces read_off_with_faces(const std::string& path);
+// A mesh's vertices (as read_point_cloud reads them) and its faces, in file order, by
+// extension: .off, .obj, .stl (STL's repeated corners merged, as read_stl does).
+MeshWithFaces read_mesh_with_faces(const std::string& path);
 
 enum class PlyEncoding { BinaryLittleEndian, Ascii };
 
