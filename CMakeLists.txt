@@ -20,6 +20,12 @@ if(CCACHE_PROGRAM)
 endif()
 
 option(ADASEG_BUILD_BENCHMARK "Build the benchmark executables of core/bench" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer over everything built here (scripts/test-sanitizers).
+option(ADASEG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(ADASEG_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 # The MeshLab filter (plugin_meshlab/): ON, OFF, or AUTO (ON when Debian's MeshLab source tree,
 # fetched by scripts/fetch-meshlab-source, and the installed libmeshlab-common.so are both there).
 set(ADASEG_BUILD_MESHLAB AUTO CACHE STRING "Build the MeshLab 2020.09 filter plugin: ON, OFF or AUTO")
