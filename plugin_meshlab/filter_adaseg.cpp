@@ -2,6 +2,7 @@
 
 #include "adaseg/colours.hpp"
 #include "adaseg/progress.hpp"
+#include "adaseg/option_words.hpp"
 #include "adaseg/segment.hpp"
 
 #include <QAction>
@@ -33,34 +34,19 @@ const char* const kReference = "reference";
 const char* const kSmallSegments = "small_segments";
 const char* const kMinSegment = "min_segment_neighbourhoods";
 
-// Each enum parameter: its choices in MeshLab's list order, and the core's values.
+// An enum parameter's choices: the core's words, in the core's order (MeshLab stores the index).
 template <class E>
-struct Choices {
+QStringList choices() {
   QStringList names;
-  std::vector<E> values;
-  int index_of(E e) const {
-    auto it = std::find(values.begin(), values.end(), e);
-    return it == values.end() ? 0 : static_cast<int>(it - values.begin());
-  }
-  E at(int i) const { return values.at(static_cast<std::size_t>(std::clamp<int>(i, 0, int(values.size()) - 1))); }
-};
+  for (const std::string& word : adaseg::option_words<E>()) names << QString::fromStdString(word);
+  return names;
+}
 
-const Choices<adaseg::NormalMethod> kNormalChoices{
-    {"pca", "robust", "ceres"},
-    {adaseg::NormalMethod::Pca, adaseg::NormalMethod::Robust, adaseg::NormalMethod::Ceres}};
-const Choices<adaseg::NoiseRelocation> kRelocationChoices{
-    {"off", "on"}, {adaseg::NoiseRelocation::Off, adaseg::NoiseRelocation::On}};
-const Choices<adaseg::CurvatureGain> kGainChoices{
-    {"one", "printed"}, {adaseg::CurvatureGain::One, adaseg::CurvatureGain::Printed}};
-const Choices<adaseg::ConnectivityRule> kConnectivityChoices{
-    {"mutual", "own"}, {adaseg::ConnectivityRule::Mutual, adaseg::ConnectivityRule::Own}};
-const Choices<adaseg::NormalReference> kReferenceChoices{
-    {"current seed", "segment seed"},
-    {adaseg::NormalReference::CurrentSeed, adaseg::NormalReference::SegmentSeed}};
-const Choices<adaseg::SmallSegmentPolicy> kSmallChoices{
-    {"merge", "unassign", "keep"},
-    {adaseg::SmallSegmentPolicy::Merge, adaseg::SmallSegmentPolicy::Unassign,
-     adaseg::SmallSegmentPolicy::Keep}};
+template <class E>
+E choice_at(int index) {
+  const auto& list = adaseg::OptionWords<E>::list;
+  return list[static_cast<std::size_t>(std::clamp<int>(index, 0, static_cast<int>(list.size()) - 1))].second;
+}
 
 QString without_ampersand(QString s) { return s.remove('&'); }
 
@@ -140,27 +126,28 @@ void FilterAdasegPlugin::initParameterSet(QAction*, MeshModel&, RichParameterLis
       kSigma, static_cast<float>(d.sigma.value_or(0.005)), 0.0f, 1.0f, "Sigma (normal threshold)",
       "A neighbour joins a segment when 1 - |cos| of the angle between its normal and the seed's "
       "is below sigma, 0 < sigma <= 1. Smaller: more segments; 1: one segment per connected part."));
-  parlst.addParam(RichEnum(kNormals, kNormalChoices.index_of(d.normal_method), kNormalChoices.names,
+  parlst.addParam(RichEnum(kNormals, adaseg::option_index(d.normal_method), choices<adaseg::NormalMethod>(),
                            "Normals (Eq. 8 solver)",
                            "Used only with noise relocation off: PCA, robust reweighted fit, or the "
                            "Ceres reference solver."));
-  parlst.addParam(RichEnum(kRelocation, kRelocationChoices.index_of(d.relocation),
-                           kRelocationChoices.names, "Noise relocation (Eq. 9)",
+  parlst.addParam(RichEnum(kRelocation, adaseg::option_index(d.relocation),
+                           choices<adaseg::NoiseRelocation>(), "Noise relocation (Eq. 9)",
                            "On: points are relocated onto their robust local plane, whose normal "
                            "is the point's normal."));
-  parlst.addParam(RichEnum(kCurvatureGain, kGainChoices.index_of(d.curvature_gain),
-                           kGainChoices.names, "Curvature gain (Eq. 12)",
+  parlst.addParam(RichEnum(kCurvatureGain, adaseg::option_index(d.curvature_gain),
+                           choices<adaseg::CurvatureGain>(), "Curvature gain (Eq. 12)",
                            "G in Eq. 12: one, or the gain as printed in the paper."));
-  parlst.addParam(RichEnum(kConnectivity, kConnectivityChoices.index_of(d.connectivity),
-                           kConnectivityChoices.names, "Connectivity",
-                           "Mutual: two points are connected when each is in the other's "
-                           "neighbourhood; own: when one is in the other's."));
-  parlst.addParam(RichEnum(kReference, kReferenceChoices.index_of(d.normal_reference),
-                           kReferenceChoices.names, "Normal reference",
+  parlst.addParam(RichEnum(kConnectivity, adaseg::option_index(d.connectivity),
+                           choices<adaseg::ConnectivityRule>(), "Connectivity",
+                           "Two neighbours are connected when their curvature is below the mean "
+                           "curvature of a neighbourhood: mutual, each below the other's; own, each "
+                           "below its own."));
+  parlst.addParam(RichEnum(kReference, adaseg::option_index(d.normal_reference),
+                           choices<adaseg::NormalReference>(), "Normal reference",
                            "Candidates are compared with the normal of the current seed or of the "
                            "segment's first seed."));
-  parlst.addParam(RichEnum(kSmallSegments, kSmallChoices.index_of(d.small_segments),
-                           kSmallChoices.names, "Small segments",
+  parlst.addParam(RichEnum(kSmallSegments, adaseg::option_index(d.small_segments),
+                           choices<adaseg::SmallSegmentPolicy>(), "Small segments",
                            "Merge into a neighbouring segment, unassign (label -1), or keep."));
   parlst.addParam(RichFloat(kMinSegment, static_cast<float>(d.min_segment_neighbourhoods),
                             "Min segment (neighbourhoods)",
@@ -180,12 +167,12 @@ bool FilterAdasegPlugin::applyFilter(QAction* action, MeshDocument& md,
   try {
     adaseg::Params params;
     params.sigma = par.getDynamicFloat(kSigma);
-    params.normal_method = kNormalChoices.at(par.getEnum(kNormals));
-    params.relocation = kRelocationChoices.at(par.getEnum(kRelocation));
-    params.curvature_gain = kGainChoices.at(par.getEnum(kCurvatureGain));
-    params.connectivity = kConnectivityChoices.at(par.getEnum(kConnectivity));
-    params.normal_reference = kReferenceChoices.at(par.getEnum(kReference));
-    params.small_segments = kSmallChoices.at(par.getEnum(kSmallSegments));
+    params.normal_method = choice_at<adaseg::NormalMethod>(par.getEnum(kNormals));
+    params.relocation = choice_at<adaseg::NoiseRelocation>(par.getEnum(kRelocation));
+    params.curvature_gain = choice_at<adaseg::CurvatureGain>(par.getEnum(kCurvatureGain));
+    params.connectivity = choice_at<adaseg::ConnectivityRule>(par.getEnum(kConnectivity));
+    params.normal_reference = choice_at<adaseg::NormalReference>(par.getEnum(kReference));
+    params.small_segments = choice_at<adaseg::SmallSegmentPolicy>(par.getEnum(kSmallSegments));
     params.min_segment_neighbourhoods = par.getFloat(kMinSegment);
     adaseg::validate(params);
 

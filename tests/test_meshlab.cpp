@@ -91,7 +91,7 @@ void write_script(const fs::path& path, double sigma = 0.005) {
       << "  <Param type=\"RichDynamicFloat\" name=\"sigma\" value=\"" << sigma << "\" min=\"0\" max=\"1\"/>\n"
       << e("normals", 0, {"pca", "robust", "ceres"}) << e("relocation", 1, {"off", "on"})
       << e("curvature_gain", 0, {"one", "printed"}) << e("connectivity", 0, {"mutual", "own"})
-      << e("reference", 0, {"current seed", "segment seed"})
+      << e("reference", 0, {"current", "segment"})
       << e("small_segments", 0, {"merge", "unassign", "keep"})
       << "  <Param type=\"RichFloat\" name=\"min_segment_neighbourhoods\" value=\"2\"/>\n"
       << " </filter>\n</FilterScript>\n";

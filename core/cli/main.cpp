@@ -5,6 +5,7 @@
 #include "adaseg/io/read_point_cloud.hpp"
 #include "adaseg/io/atomic_file.hpp"
 #include "adaseg/metrics.hpp"
+#include "adaseg/option_words.hpp"
 #include "adaseg/segment.hpp"
 #include "adaseg/synthetic.hpp"
 
@@ -16,7 +17,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <map>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -87,13 +87,12 @@ struct Options {
 };
 
 template <class Enum>
-Enum parse_choice(const std::string& flag, const std::string& value,
-                  const std::map<std::string, Enum>& choices) {
-  const auto found = choices.find(value);
-  if (found != choices.end()) return found->second;
-  std::string names;
-  for (const auto& [name, _] : choices) names += (names.empty() ? "" : ", ") + name;
-  throw UsageError(flag + ": '" + value + "' is not one of " + names);
+Enum parse_choice(const std::string& flag, const std::string& value) {
+  try {
+    return parse_option<Enum>(flag, value);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
 }
 
 double parse_number(const std::string& flag, const std::string& value) {
@@ -147,28 +146,20 @@ Options parse(int argc, char** argv) {
     else if (a == "-f" || a == "--force") o.force = true;
     else if (a == "-q" || a == "--quiet") o.quiet = true;
     else if (a == "--normals")
-      o.params.normal_method = parse_choice<NormalMethod>(
-          a, value(), {{"pca", NormalMethod::Pca}, {"robust", NormalMethod::Robust}, {"ceres", NormalMethod::Ceres}});
+      o.params.normal_method = parse_choice<NormalMethod>(a, value());
     else if (a == "--residual-scale") o.params.robust_normals.residual_scale = parse_number(a, value());
     else if (a == "--reweighting")
-      o.params.robust_normals.reweighting = parse_choice<Reweighting>(
-          a, value(), {{"welsch", Reweighting::Welsch}, {"stationary", Reweighting::Stationary}});
+      o.params.robust_normals.reweighting = parse_choice<Reweighting>(a, value());
     else if (a == "--relocation")
-      o.params.relocation = parse_choice<NoiseRelocation>(
-          a, value(), {{"off", NoiseRelocation::Off}, {"on", NoiseRelocation::On}});
+      o.params.relocation = parse_choice<NoiseRelocation>(a, value());
     else if (a == "--curvature-gain")
-      o.params.curvature_gain = parse_choice<CurvatureGain>(
-          a, value(), {{"one", CurvatureGain::One}, {"printed", CurvatureGain::Printed}});
+      o.params.curvature_gain = parse_choice<CurvatureGain>(a, value());
     else if (a == "--connectivity")
-      o.params.connectivity = parse_choice<ConnectivityRule>(
-          a, value(), {{"mutual", ConnectivityRule::Mutual}, {"own", ConnectivityRule::Own}});
+      o.params.connectivity = parse_choice<ConnectivityRule>(a, value());
     else if (a == "--reference")
-      o.params.normal_reference = parse_choice<NormalReference>(
-          a, value(), {{"current", NormalReference::CurrentSeed}, {"segment", NormalReference::SegmentSeed}});
+      o.params.normal_reference = parse_choice<NormalReference>(a, value());
     else if (a == "--small-segments")
-      o.params.small_segments = parse_choice<SmallSegmentPolicy>(
-          a, value(), {{"merge", SmallSegmentPolicy::Merge}, {"unassign", SmallSegmentPolicy::Unassign},
-                       {"keep", SmallSegmentPolicy::Keep}});
+      o.params.small_segments = parse_choice<SmallSegmentPolicy>(a, value());
     else if (a == "--min-segment") o.params.min_segment_neighbourhoods = parse_number(a, value());
     else if (a == "--sigma-factor") o.params.sigma_factor = parse_number(a, value());
     else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "'");

@@ -15,6 +15,7 @@
 #include "adaseg/metrics.hpp"
 #include "adaseg/normals.hpp"
 #include "adaseg/progress.hpp"
+#include "adaseg/option_words.hpp"
 #include "adaseg/segment.hpp"
 #include "adaseg/synthetic.hpp"
 
@@ -33,53 +34,6 @@ namespace {
 
 PyObject* cancelled_type = nullptr;  // adaseg.Cancelled, a KeyboardInterrupt
 
-// --- The enumerations as the command line's words ------------------------------------------
-
-template <class Enum, std::size_t K>
-using Words = std::array<std::pair<const char*, Enum>, K>;
-
-const Words<adaseg::NormalMethod, 3> normal_methods{{{"pca", adaseg::NormalMethod::Pca},
-                                                     {"robust", adaseg::NormalMethod::Robust},
-                                                     {"ceres", adaseg::NormalMethod::Ceres}}};
-const Words<adaseg::Reweighting, 2> reweightings{{{"welsch", adaseg::Reweighting::Welsch},
-                                                  {"stationary", adaseg::Reweighting::Stationary}}};
-const Words<adaseg::NoiseRelocation, 2> relocations{{{"off", adaseg::NoiseRelocation::Off},
-                                                     {"on", adaseg::NoiseRelocation::On}}};
-const Words<adaseg::CurvatureGain, 2> curvature_gains{{{"one", adaseg::CurvatureGain::One},
-                                                       {"printed", adaseg::CurvatureGain::Printed}}};
-const Words<adaseg::ConnectivityRule, 2> connectivity_rules{{{"mutual", adaseg::ConnectivityRule::Mutual},
-                                                             {"own", adaseg::ConnectivityRule::Own}}};
-const Words<adaseg::NormalReference, 2> normal_references{
-    {{"current", adaseg::NormalReference::CurrentSeed}, {"segment", adaseg::NormalReference::SegmentSeed}}};
-const Words<adaseg::SmallSegmentPolicy, 3> small_segment_policies{
-    {{"merge", adaseg::SmallSegmentPolicy::Merge},
-     {"unassign", adaseg::SmallSegmentPolicy::Unassign},
-     {"keep", adaseg::SmallSegmentPolicy::Keep}}};
-
-template <class Enum, std::size_t K>
-Enum parse_word(const char* option, const std::string& word, const Words<Enum, K>& words) {
-  std::string names;
-  for (const auto& [name, value] : words) {
-    if (word == name) return value;
-    names += (names.empty() ? "" : ", ") + std::string(name);
-  }
-  throw py::value_error(std::string(option) + ": '" + word + "' is not one of " + names);
-}
-
-template <class Enum, std::size_t K>
-std::string word_of(Enum value, const Words<Enum, K>& words) {
-  for (const auto& [name, v] : words)
-    if (v == value) return name;
-  return "?";
-}
-
-template <class Enum, std::size_t K>
-std::vector<std::string> all_words(const Words<Enum, K>& words) {
-  std::vector<std::string> out;
-  for (const auto& entry : words) out.emplace_back(entry.first);
-  return out;
-}
-
 // The shortest text that reads back as the same double, as Python's repr.
 std::string number(double x) {
   return py::repr(py::float_(x)).cast<std::string>();
@@ -89,16 +43,16 @@ std::string params_repr(const adaseg::Params& p) {
   std::ostringstream out;
   out << "Params(sigma=" << (p.sigma ? number(*p.sigma) : std::string("None"));
   out << ", sigma_factor=" << number(p.sigma_factor) << ", threads=" << p.threads
-      << ", normal_method='" << word_of(p.normal_method, normal_methods)
+      << ", normal_method='" << adaseg::option_word(p.normal_method)
       << "', residual_scale=" << number(p.robust_normals.residual_scale)
       << ", robust_max_iterations=" << p.robust_normals.max_iterations
       << ", robust_tolerance=" << number(p.robust_normals.tolerance)
-      << ", reweighting='" << word_of(p.robust_normals.reweighting, reweightings) << "'"
-      << ", relocation='" << word_of(p.relocation, relocations)
-      << "', curvature_gain='" << word_of(p.curvature_gain, curvature_gains)
-      << "', connectivity='" << word_of(p.connectivity, connectivity_rules)
-      << "', normal_reference='" << word_of(p.normal_reference, normal_references)
-      << "', small_segments='" << word_of(p.small_segments, small_segment_policies)
+      << ", reweighting='" << adaseg::option_word(p.robust_normals.reweighting) << "'"
+      << ", relocation='" << adaseg::option_word(p.relocation)
+      << "', curvature_gain='" << adaseg::option_word(p.curvature_gain)
+      << "', connectivity='" << adaseg::option_word(p.connectivity)
+      << "', normal_reference='" << adaseg::option_word(p.normal_reference)
+      << "', small_segments='" << adaseg::option_word(p.small_segments)
       << "', min_segment_neighbourhoods=" << number(p.min_segment_neighbourhoods)
       << ", min_isolated_neighbourhoods=" << number(p.min_isolated_neighbourhoods)
       << ", max_neighbour_bytes=" << p.max_neighbour_bytes
@@ -309,9 +263,9 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("sigma_factor", &adaseg::Params::sigma_factor)
       .def_readwrite("threads", &adaseg::Params::threads)
       .def_property(
-          "normal_method", [](const adaseg::Params& p) { return word_of(p.normal_method, normal_methods); },
+          "normal_method", [](const adaseg::Params& p) { return adaseg::option_word(p.normal_method); },
           [](adaseg::Params& p, const std::string& w) {
-            p.normal_method = parse_word("normal_method", w, normal_methods);
+            p.normal_method = adaseg::parse_option<adaseg::NormalMethod>("normal_method", w);
           })
       .def_property(
           "residual_scale", [](const adaseg::Params& p) { return p.robust_normals.residual_scale; },
@@ -324,34 +278,34 @@ PYBIND11_MODULE(_core, m) {
           [](adaseg::Params& p, double v) { p.robust_normals.tolerance = v; })
       .def_property(
           "reweighting",
-          [](const adaseg::Params& p) { return word_of(p.robust_normals.reweighting, reweightings); },
+          [](const adaseg::Params& p) { return adaseg::option_word(p.robust_normals.reweighting); },
           [](adaseg::Params& p, const std::string& w) {
-            p.robust_normals.reweighting = parse_word("reweighting", w, reweightings);
+            p.robust_normals.reweighting = adaseg::parse_option<adaseg::Reweighting>("reweighting", w);
           })
       .def_property(
-          "relocation", [](const adaseg::Params& p) { return word_of(p.relocation, relocations); },
-          [](adaseg::Params& p, const std::string& w) { p.relocation = parse_word("relocation", w, relocations); })
+          "relocation", [](const adaseg::Params& p) { return adaseg::option_word(p.relocation); },
+          [](adaseg::Params& p, const std::string& w) { p.relocation = adaseg::parse_option<adaseg::NoiseRelocation>("relocation", w); })
       .def_property(
-          "curvature_gain", [](const adaseg::Params& p) { return word_of(p.curvature_gain, curvature_gains); },
+          "curvature_gain", [](const adaseg::Params& p) { return adaseg::option_word(p.curvature_gain); },
           [](adaseg::Params& p, const std::string& w) {
-            p.curvature_gain = parse_word("curvature_gain", w, curvature_gains);
+            p.curvature_gain = adaseg::parse_option<adaseg::CurvatureGain>("curvature_gain", w);
           })
       .def_property(
-          "connectivity", [](const adaseg::Params& p) { return word_of(p.connectivity, connectivity_rules); },
+          "connectivity", [](const adaseg::Params& p) { return adaseg::option_word(p.connectivity); },
           [](adaseg::Params& p, const std::string& w) {
-            p.connectivity = parse_word("connectivity", w, connectivity_rules);
+            p.connectivity = adaseg::parse_option<adaseg::ConnectivityRule>("connectivity", w);
           })
       .def_property(
           "normal_reference",
-          [](const adaseg::Params& p) { return word_of(p.normal_reference, normal_references); },
+          [](const adaseg::Params& p) { return adaseg::option_word(p.normal_reference); },
           [](adaseg::Params& p, const std::string& w) {
-            p.normal_reference = parse_word("normal_reference", w, normal_references);
+            p.normal_reference = adaseg::parse_option<adaseg::NormalReference>("normal_reference", w);
           })
       .def_property(
           "small_segments",
-          [](const adaseg::Params& p) { return word_of(p.small_segments, small_segment_policies); },
+          [](const adaseg::Params& p) { return adaseg::option_word(p.small_segments); },
           [](adaseg::Params& p, const std::string& w) {
-            p.small_segments = parse_word("small_segments", w, small_segment_policies);
+            p.small_segments = adaseg::parse_option<adaseg::SmallSegmentPolicy>("small_segments", w);
           })
       .def_readwrite("min_segment_neighbourhoods", &adaseg::Params::min_segment_neighbourhoods)
       .def_readwrite("min_isolated_neighbourhoods", &adaseg::Params::min_isolated_neighbourhoods)
@@ -370,12 +324,12 @@ PYBIND11_MODULE(_core, m) {
       .def("copy", [](const adaseg::Params& p) { return p; });
 
   m.attr("CHOICES") = py::dict(
-      py::arg("normal_method") = all_words(normal_methods), py::arg("reweighting") = all_words(reweightings),
-      py::arg("relocation") = all_words(relocations),
-      py::arg("curvature_gain") = all_words(curvature_gains),
-      py::arg("connectivity") = all_words(connectivity_rules),
-      py::arg("normal_reference") = all_words(normal_references),
-      py::arg("small_segments") = all_words(small_segment_policies));
+      py::arg("normal_method") = adaseg::option_words<adaseg::NormalMethod>(), py::arg("reweighting") = adaseg::option_words<adaseg::Reweighting>(),
+      py::arg("relocation") = adaseg::option_words<adaseg::NoiseRelocation>(),
+      py::arg("curvature_gain") = adaseg::option_words<adaseg::CurvatureGain>(),
+      py::arg("connectivity") = adaseg::option_words<adaseg::ConnectivityRule>(),
+      py::arg("normal_reference") = adaseg::option_words<adaseg::NormalReference>(),
+      py::arg("small_segments") = adaseg::option_words<adaseg::SmallSegmentPolicy>());
 
   m.def("validate", &adaseg::validate, py::arg("params"),
         "Raises ValueError naming the option when a value is out of range.");
