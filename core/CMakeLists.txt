@@ -26,6 +26,7 @@ set(ADASEG_CORE_SOURCES
   src/io/ply.cpp
   src/io/pcd.cpp
   src/io/xyz.cpp
+  src/io/seg.cpp
   src/io/mesh.cpp
   src/io/atomic_file.cpp
   src/io/decision_graph.cpp

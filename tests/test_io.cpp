@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <string>
@@ -1058,4 +1059,60 @@ TEST(ReadMeshWithFaces, PrincetonModelHasOneFacePerSegLine) {
   const std::string labels = read_bytes(seg);
   EXPECT_EQ(mesh.faces.size(), static_cast<std::size_t>(std::count(labels.begin(), labels.end(), '\n')));
   EXPECT_EQ(mesh.faces.indices.size(), 3 * mesh.faces.size());
+}
+
+// ---------------------------------------------------------------------------- from memory
+
+TEST(ParseFromMemory, SameCloudAsReadingTheFileFromAnUnterminatedBuffer) {
+  const std::string dir = test_dir();
+  const PointCloud cloud = mixed_cloud();
+  for (const auto encoding : {adaseg::PlyEncoding::Ascii, adaseg::PlyEncoding::BinaryLittleEndian}) {
+    const std::string path = dir + "/cloud.ply";
+    adaseg::write_ply(path, cloud, encoding);
+    // Exactly the file's bytes in their own allocation, no NUL after them: a reader that
+    // looked past the end would be caught by the sanitizer build.
+    const std::string bytes = read_bytes(path);
+    const std::unique_ptr<char[]> exact(new char[bytes.size()]);
+    std::memcpy(exact.get(), bytes.data(), bytes.size());
+    expect_same(adaseg::parse_ply({exact.get(), bytes.size()}, "memory.ply"), adaseg::read_ply(path));
+  }
+  const std::string pcd = write_file(dir + "/c.pcd",
+                                     "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                                     "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6");
+  expect_same(adaseg::parse_pcd(read_bytes(pcd), "m.pcd"), adaseg::read_pcd(pcd));
+  const std::string xyz = write_file(dir + "/c.xyz", "1 2 3 7\n4 5 6 8");
+  expect_same(adaseg::parse_xyz(read_bytes(xyz), "m.xyz"), adaseg::read_xyz(xyz));
+}
+
+TEST(ParseFromMemory, ErrorsNameTheGivenNameAndEmptyIsRefused) {
+  for (auto* parse : {&adaseg::parse_ply, &adaseg::parse_pcd, &adaseg::parse_xyz}) {
+    EXPECT_THAT([&] { parse("", "upload #3"); },
+                testing::ThrowsMessage<InputError>(testing::StrEq("upload #3: empty file")));
+    EXPECT_THAT([&] { parse("\x01\x02garbage", "upload #4"); },
+                testing::ThrowsMessage<InputError>(StartsWith("upload #4: ")));
+  }
+}
+
+// ---------------------------------------------------------------------------- .seg
+
+TEST(Seg, OneLabelPerLineBlankLinesSkipped) {
+  const std::string dir = test_dir();
+  const std::string path = write_file(dir + "/m.seg", "3\n5\r\n\n  -2 \n+7\n2147483647\n-2147483648");
+  EXPECT_EQ(adaseg::read_seg(path), (std::vector<int>{3, 5, -2, 7, 2147483647, -2147483647 - 1}));
+}
+
+TEST(Seg, BadLinesAreNamed) {
+  const std::string dir = test_dir();
+  auto expect_error = [&](const std::string& name, const std::string& bytes, const std::string& part) {
+    const std::string path = write_file(dir + "/" + name, bytes);
+    EXPECT_THAT([&] { adaseg::read_seg(path); },
+                testing::ThrowsMessage<InputError>(testing::AllOf(StartsWith(path), HasSubstr(part))));
+  };
+  expect_error("text.seg", "1\n2\nleg\n", "line 3: 'leg' is not a 32-bit integer");
+  expect_error("float.seg", "1.5\n", "line 1: '1.5' is not a 32-bit integer");
+  expect_error("big.seg", "0\n2147483648\n", "line 2: '2147483648' is not a 32-bit integer");
+  expect_error("signs.seg", "+-1\n", "line 1: '+-1'");
+  expect_error("two.seg", "1 2\n", "line 1: '1 2'");
+  expect_error("blank.seg", "\n \n", "no labels");
+  EXPECT_THROW(adaseg::read_seg(dir + "/missing.seg"), InputError);
 }

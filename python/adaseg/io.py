@@ -76,18 +76,12 @@ def read_mesh(path: PathLike) -> Dict[str, Any]:
 
 
 def read_seg(path: PathLike) -> np.ndarray:
-    """Reads a Princeton benchmark .seg file: one integer label per face, in face order."""
-    values = []
-    with open(path, encoding="ascii") as f:
-        for number, line in enumerate(f, 1):
-            text = line.strip()
-            if not text:
-                continue
-            try:
-                values.append(int(text))
-            except ValueError:
-                raise ValueError(f"{os.fsdecode(path)}: line {number}: {text!r} is not an integer") from None
-    return np.asarray(values, dtype=np.int32)
+    """Reads a Princeton Segmentation Benchmark .seg file: one int32 label per face, in face
+    order (blank lines skipped). Errors as :func:`read`, naming the line."""
+    raw = _path(path)
+    if not os.path.exists(raw):
+        raise FileNotFoundError(errno.ENOENT, os.strerror(errno.ENOENT), os.fsdecode(raw))
+    return _io_module().read_seg(raw)
 
 
 def _field_array(name: str, values: Any, n: int) -> np.ndarray:

@@ -144,6 +144,12 @@ py::tuple read_mesh_faces(const std::string& path) {
                         to_array(std::move(mesh.faces.offsets)), to_array(std::move(mesh.faces.indices)));
 }
 
+py::array read_seg(const std::string& path) {
+  std::vector<int> labels;
+  run_io([&] { labels = adaseg::read_seg(path); });
+  return to_array(std::move(labels));
+}
+
 void write_cloud(const std::string& path, py::handle points, const py::list& fields, bool ascii) {
   PointsArg arg(points);
   adaseg::PointCloud cloud;
@@ -192,6 +198,7 @@ PYBIND11_MODULE(_io, m) {
   m.def("read_mesh_faces", &read_mesh_faces, py::arg("path"),
         "read_mesh_with_faces (.off, .obj, .stl): (vertices (N, 3) float64, face offsets (F + 1,), "
         "face vertex indices).");
+  m.def("read_seg", &read_seg, py::arg("path"), "read_seg: one int32 label per face, in face order.");
   m.def("write", &write_cloud, py::arg("path"), py::arg("points"), py::arg("fields"), py::arg("ascii") = false,
         "write_ply: positions (float32 arrays are written as float, others as double) and 1-D "
         "fields of PLY scalar types.");

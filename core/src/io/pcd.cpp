@@ -101,8 +101,10 @@ ScalarType stored_type(char type, std::size_t size) {
 
 }  // namespace
 
-PointCloud read_pcd(const std::string& path) {
-  const std::string text = detail::read_file_contents(path);
+PointCloud read_pcd(const std::string& path) { return parse_pcd(detail::read_file_contents(path), path); }
+
+PointCloud parse_pcd(std::string_view text, const std::string& path) {
+  if (text.empty()) throw InputError(path + ": empty file");
   auto fail_line = [&](std::size_t line, const std::string& what) {
     return line_error(path, line, what);
   };

@@ -401,8 +401,10 @@ void read_binary(const std::string& path, std::string_view text, const Header& h
 
 }  // namespace
 
-PointCloud read_ply(const std::string& path) {
-  const std::string text = detail::read_file_contents(path);
+PointCloud read_ply(const std::string& path) { return parse_ply(detail::read_file_contents(path), path); }
+
+PointCloud parse_ply(std::string_view text, const std::string& path) {
+  if (text.empty()) throw InputError(path + ": empty file");
   const Header header = parse_header(path, text);
 
   VertexColumns vertex;

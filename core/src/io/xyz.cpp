@@ -49,8 +49,10 @@ std::string lower(std::string_view s) {
 
 }  // namespace
 
-PointCloud read_xyz(const std::string& path) {
-  const std::string text = detail::read_file_contents(path);
+PointCloud read_xyz(const std::string& path) { return parse_xyz(detail::read_file_contents(path), path); }
+
+PointCloud parse_xyz(std::string_view text, const std::string& path) {
+  if (text.empty()) throw InputError(path + ": empty file");
   auto fail = [&](std::size_t line, const std::string& what) {
     return line_error(path, line, what);
   };

@@ -35,6 +35,18 @@ PointCloud read_off(const std::string& path);
 PointCloud read_obj(const std::string& path);
 PointCloud read_stl(const std::string& path);
 
+// The same readers over bytes already in memory (a download, an archive member, a fuzzer's
+// input): `name` stands for the file in the error messages. The bytes need not end in a NUL.
+PointCloud parse_ply(std::string_view bytes, const std::string& name);
+PointCloud parse_pcd(std::string_view bytes, const std::string& name);
+PointCloud parse_xyz(std::string_view bytes, const std::string& name);
+
+// A Princeton Segmentation Benchmark .seg file: one integer label per line, one line per face
+// of the mesh, in face order; blank lines are skipped. An InputError names the line of
+// anything that is not a 32-bit integer.
+std::vector<int> read_seg(const std::string& path);
+std::vector<int> parse_seg(std::string_view bytes, const std::string& name);
+
 // A mesh's faces as compressed rows: face f has the vertices indices[offsets[f]..offsets[f+1]),
 // in the file's face order (OpenMesh is handed them as read; no topology is built).
 struct MeshFaces {
