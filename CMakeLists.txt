@@ -26,6 +26,18 @@ if(ADASEG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# libFuzzer targets (tests/fuzz/, scripts/fuzz): clang only. Everything built here gets the
+# fuzzer's coverage instrumentation and the same two sanitizers; the targets link libFuzzer.
+option(ADASEG_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(ADASEG_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ADASEG_BUILD_FUZZERS needs clang (CXX=clang++-14; apt-get install clang-14 "
+                        "libclang-rt-14-dev libomp-14-dev), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 # The MeshLab filter (plugin_meshlab/): ON, OFF, or AUTO (ON when Debian's MeshLab source tree,
 # fetched by scripts/fetch-meshlab-source, and the installed libmeshlab-common.so are both there).
 set(ADASEG_BUILD_MESHLAB AUTO CACHE STRING "Build the MeshLab 2020.09 filter plugin: ON, OFF or AUTO")
@@ -104,4 +116,9 @@ endif()
 if(ADASEG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+# The fuzz targets: libFuzzer binaries with ADASEG_BUILD_FUZZERS, else CTest replays of their
+# saved inputs.
+if(ADASEG_BUILD_TESTS OR ADASEG_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
