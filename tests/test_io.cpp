@@ -1116,3 +1116,40 @@ TEST(Seg, BadLinesAreNamed) {
   expect_error("blank.seg", "\n \n", "no labels");
   EXPECT_THROW(adaseg::read_seg(dir + "/missing.seg"), InputError);
 }
+
+// ---------------------------------------------------------------------------- found by fuzzing
+
+// What a reader accepts the writer must write (the command line writes every input property
+// into its output): names with control bytes were read, then refused at the very end.
+TEST(FoundByFuzzing, ControlBytesInPlyAndPcdNamesAreRefusedNamingTheLine) {
+  const std::string dir = test_dir();
+  const char ply[] = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                     "property float z\nproperty uchar re\0d\nend_header\n1 2 3 4\n";
+  expect_input_error(write_file(dir + "/names.ply", std::string(ply, sizeof ply - 1)),
+                     {"line 7", "property name 're?d' holds a control character"});
+  expect_input_error(write_file(dir + "/names.pcd", std::string("FIELDS x y z \x01\nSIZE 4 4 4 4\nTYPE F F F F\n"
+                                                                "WIDTH 1\nDATA ascii\n1 2 3 4\n")),
+                     {"line 1", "field name '?' holds a control character"});
+}
+
+TEST(FoundByFuzzing, CsvHeaderNamesWithSpacesBecomeWritableNames) {
+  const std::string dir = test_dir();
+  const PointCloud cloud = adaseg::read_xyz(write_file(dir + "/ids.csv", "x,y,z,\"point id\"\n1,2,3,4\n"));
+  ASSERT_EQ(cloud.properties.size(), 1u);
+  EXPECT_EQ(cloud.properties[0].name, "point_id");
+  adaseg::write_ply(dir + "/ids.ply", cloud);
+  expect_same(adaseg::read_ply(dir + "/ids.ply"), cloud);
+  expect_input_error(write_file(dir + "/twice.csv", "x,y,z,\"a b\",a_b\n1,2,3,4,5\n"),
+                     {"line 1", "two columns named 'a_b'"});
+}
+
+TEST(FoundByFuzzing, AnEmptyCloudIsWrittenWithoutPointerArithmeticOnNull) {
+  // UBSan (clang) reported "applying non-zero offset 8 to null pointer" in write_ply; the
+  // input is tests/fuzz/regressions/ply/empty-cloud-written-from-a-null-pointer.ply.
+  const std::string dir = test_dir();
+  const PointCloud empty = adaseg::read_ply(write_file(
+      dir + "/empty.ply", "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+                          "property float z\nproperty uchar red\nend_header\n"));
+  adaseg::write_ply(dir + "/out.ply", empty);
+  expect_same(adaseg::read_ply(dir + "/out.ply"), empty);
+}

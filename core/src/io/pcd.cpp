@@ -195,6 +195,8 @@ PointCloud parse_pcd(std::string_view text, const std::string& path) {
   for (std::size_t f = 0; f < names.size(); ++f) {
     Field& field = fields[f];
     field.name = std::string(names[f]);
+    if (!is_ply_name(field.name))
+      throw fail_line(names_line, "field name " + quoted(field.name) + " holds a control character");
     field.padding = field.name == "_";
     std::uint64_t size = 0, count = 1;
     if (!parse_integer(sizes[f], size) || (size != 1 && size != 2 && size != 4 && size != 8))

@@ -229,6 +229,8 @@ Header parse_header(const std::string& path, std::string_view text) {
           throw fail(n, "unknown property type " + quoted(tokens[1]));
         property.name = std::string(tokens[2]);
       }
+      if (!is_ply_name(property.name))
+        throw fail(n, "property name " + quoted(property.name) + " holds a control character");
       for (const auto& other : element.properties)
         if (other.name == property.name)
           throw fail(n, "a second property '" + property.name + "' in element '" +
@@ -532,26 +534,22 @@ bool writable(ScalarType type, double v) {
   return std::isfinite(v) && v == std::floor(v) && v >= low && v <= high;
 }
 
-bool valid_name(const std::string& name) {
-  if (name.empty()) return false;
-  for (char c : name)
-    if (static_cast<unsigned char>(c) <= 32 || static_cast<unsigned char>(c) == 127) return false;
-  return true;
-}
-
 }  // namespace
 
 void write_ply(const std::string& path, const PointCloud& cloud, PlyEncoding encoding) {
   const std::size_t n = cloud.size();
   std::vector<Column> columns;
-  const double* positions = cloud.positions.data();
+  // An empty cloud has no storage, and an offset from a null pointer is undefined (found by
+  // fuzzing): its columns point into a dummy row, never read.
+  static const double no_positions[3] = {0, 0, 0};
+  const double* positions = n ? cloud.positions.data() : no_positions;
   columns.push_back({"x", cloud.position_type, positions, 3});
   columns.push_back({"y", cloud.position_type, positions + 1, 3});
   columns.push_back({"z", cloud.position_type, positions + 2, 3});
   for (const PointProperty& property : cloud.properties) {
-    if (!valid_name(property.name))
-      throw std::invalid_argument(path + ": property name '" + property.name +
-                                  "' cannot be written to PLY (empty or containing spaces)");
+    if (!is_ply_name(property.name))
+      throw std::invalid_argument(path + ": property name " + quoted(property.name) +
+                                  " cannot be written to PLY (empty, or holding spaces or control characters)");
     for (const Column& other : columns)
       if (other.name == property.name)
         throw std::invalid_argument(path + ": two properties named '" + property.name + "'");

@@ -105,6 +105,16 @@ inline std::string quoted(std::string_view text, bool keep_non_ascii = false) {
   return "'" + s + (text.size() > 60 ? "...'" : "'");
 }
 
+// Whether a property name can be written to a PLY header (whose lines are split on white
+// space): not empty, no white space, no control byte. The writer's rule, so the readers keep
+// only such names: whatever is read can be written (found by fuzzing).
+inline bool is_ply_name(std::string_view name) {
+  if (name.empty()) return false;
+  for (char c : name)
+    if (static_cast<unsigned char>(c) <= 32 || static_cast<unsigned char>(c) == 127) return false;
+  return true;
+}
+
 // Whether the bytes look like text: no control characters other than white space and '\n'.
 // If not, bad_offset is where the first one is.
 inline bool looks_like_text(std::string_view text, std::size_t& bad_offset) {

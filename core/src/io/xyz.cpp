@@ -88,10 +88,14 @@ PointCloud parse_xyz(std::string_view text, const std::string& path) {
         for (std::size_t c = 0; c < fields.size(); ++c) {
           if (fields[c].empty())
             throw fail(number, "header column " + std::to_string(c + 1) + " has no name");
+          // "point id" becomes the property point_id: PLY names hold no spaces (and no
+          // control bytes, which looks_like_text has refused), and what is read is written.
+          std::string name(fields[c]);
+          for (char& ch : name)
+            if (is_blank(ch)) ch = '_';
           for (const auto& other : names)
-            if (other == fields[c])
-              throw fail(number, "two columns named " + quoted_utf8(fields[c]));
-          names.emplace_back(fields[c]);
+            if (other == name) throw fail(number, "two columns named " + quoted_utf8(name));
+          names.push_back(std::move(name));
         }
         columns.resize(names.size());
         continue;
