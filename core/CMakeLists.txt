@@ -51,6 +51,14 @@ target_compile_options(adaseg PRIVATE -Wall -Wextra)
 # glibc's vector exp there. These files see finite points only (non-finite ones are dropped
 # before any stage), so fast-math's assumptions hold.
 set_source_files_properties(src/normals.cpp src/density.cpp PROPERTIES COMPILE_OPTIONS "-O3;-ffast-math")
+# Fuzzing: comparison tracing leads the readers through keywords and counts, but in the numeric
+# stages it slows every Eigen loop for no new paths (fuzz_segment ran 3 times as many inputs
+# without it, in the same time).
+if(ADASEG_BUILD_FUZZERS)
+  set(adaseg_numeric_sources ${ADASEG_CORE_SOURCES})
+  list(FILTER adaseg_numeric_sources EXCLUDE REGEX "^src/io/")
+  set_property(SOURCE ${adaseg_numeric_sources} APPEND PROPERTY COMPILE_OPTIONS -fno-sanitize-coverage=trace-cmp)
+endif()
 
 if(ADASEG_BUILD_CLI)
   add_executable(adaseg_cli cli/main.cpp)
