@@ -6,7 +6,8 @@
 //   lines, planes and grids are common.
 // segment may refuse a cloud only with std::invalid_argument (too few points, all identical,
 // all on one line, too much memory); a result must be a labelling: one label per point in
-// [-1, segments), every segment non-empty, seeds[k] a point of segment k.
+// [-1, segments), every segment non-empty, seeds[k] a point of segment k; and the same
+// labelling with two threads as with one.
 #include "adaseg/segment.hpp"
 
 #include <cstdint>
@@ -74,5 +75,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (members[k] == 0) bug("an empty segment");
     if (r.seeds[k] >= n || r.labels[r.seeds[k]] != static_cast<int>(k)) bug("a seed outside its segment");
   }
+  adaseg::Params two_threads = params;
+  two_threads.threads = 2;
+  const adaseg::Result r2 = adaseg::segment(points, two_threads);
+  if (r2.labels != r.labels || r2.seeds != r.seeds) bug("two threads gave another labelling than one");
   return 0;
 }

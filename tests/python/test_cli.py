@@ -2,9 +2,11 @@
 write files are in test_io.py)."""
 
 import os
+import signal
 import subprocess
 import sys
 import sysconfig
+import time
 
 import pytest
 
@@ -70,3 +72,23 @@ def test_python_dash_m_and_console_script():
         pytest.skip("the console script is installed only by pip install")
     run = subprocess.run([script, "--version"], capture_output=True, text=True)
     assert run.returncode == 0 and adaseg.__version__ in run.stdout
+
+
+def test_ctrl_c_leaves_no_output_file(tmp_path):
+    """SIGINT mid-run (as Ctrl-C sends it): exit 130, and not one of the outputs, nor a
+    temporary, is left beside the input."""
+    cloud = tmp_path / "big.ply"
+    adaseg.write(cloud, adaseg.primitives_scene(200_000, 0.001, 5)[0])
+    process = subprocess.Popen(
+        [sys.executable, "-m", "adaseg", "segment", str(cloud), "-o", str(tmp_path / "out.ply"),
+         "--stats", str(tmp_path / "stats.json"), "--decision-graph", str(tmp_path / "graph.svg")],
+        stderr=subprocess.PIPE, text=True)
+    # Wait for the first stage line, so that the signal lands in the core, not in start-up.
+    first = process.stderr.readline()
+    assert first.startswith("adaseg"), first
+    time.sleep(0.5)
+    process.send_signal(signal.SIGINT)
+    rest = process.communicate(timeout=60)[1]
+    assert process.returncode == 130, first + rest
+    assert "interrupted; nothing was written" in rest
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["big.ply"]
