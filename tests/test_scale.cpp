@@ -315,3 +315,11 @@ TEST(NeighbourhoodRadius, SparseMedianNeighbourhoodDoublesAlpha0) {
   EXPECT_NEAR(std::log2(ratio), std::round(std::log2(ratio)), 1e-9);
   EXPECT_LT(index.count_within(p.row(r.median_point).data(), r.initial / 2), params.min_neighbours);
 }
+
+TEST(NeighbourhoodRadius, OverflowingSquaredDistancesThrowInsteadOfDoublingForEver) {
+  // At 1e300 every squared distance is infinite: no radius finds a neighbour, and alpha0
+  // used to be doubled for ever (to infinity, and on).
+  const Points p = uniform_box(500, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 0.1), 5) * 1e300;
+  const NeighbourIndex index(p);
+  EXPECT_THROW(neighbourhood_radius(index), std::invalid_argument);
+}

@@ -290,6 +290,30 @@ TEST(Segment, DegenerateCloudsThrow) {
   EXPECT_THROW(segment(line.rowwise() + Eigen::RowVector3d(1e6, -1e6, 1e6)), std::invalid_argument);
 }
 
+TEST(Segment, HugeCoordinatesAreRefusedNotAHang) {
+  // 1e300 (finite, but squared distances are not) used to hang in the radius stage.
+  const Points p = primitives_scene(1000, 0, 1).points;
+  for (double scale : {1e300, 1e200, 1e101}) {
+    try {
+      segment(p * scale, single_threaded());
+      FAIL() << "no error at scale " << scale;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("rescale the cloud"), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).find("inf"), std::string::npos) << "the span is finite: " << e.what();
+    }
+  }
+  // Far apart, finite points whose differences overflow.
+  Points far = p;
+  far.row(0) << 1.7e308, 0, 0;
+  far.row(1) << -1.7e308, 0, 0;
+  EXPECT_THROW(segment(far, single_threaded()), std::invalid_argument);
+  // Below the limit the result does not depend on the scale.
+  const Result one = segment(p, single_threaded());
+  const Result big = segment(p * 1e90, single_threaded());
+  EXPECT_EQ(big.labels, one.labels);
+  EXPECT_NEAR(big.analysis.radius, 1e90 * one.analysis.radius, 1e-9 * big.analysis.radius);
+}
+
 TEST(Segment, InvalidParametersThrow) {
   const Points p = primitives_scene(1000, 0, 1).points;
   for (double sigma : {0.0, -0.1, 1.0000001, 2.0, std::numeric_limits<double>::quiet_NaN(),

@@ -85,8 +85,12 @@ NeighbourhoodRadius neighbourhood_radius(const NeighbourIndex& index,
   double alpha0 = result.initial;
   if (!(alpha0 > 0)) throw std::invalid_argument("neighbourhood_radius: the points span no volume");
   while (index.count_within(mp, alpha0) < params.min_neighbours &&
-         index.count_within(mp, alpha0) < static_cast<std::size_t>(points.rows()))
+         index.count_within(mp, alpha0) < static_cast<std::size_t>(points.rows())) {
     alpha0 *= 2;
+    // Squared distances overflow (coordinates near 1e154 and beyond): no radius would do.
+    if (!std::isfinite(alpha0 * alpha0))
+      throw std::invalid_argument("neighbourhood_radius: the cloud is too large for squared distances");
+  }
   result.initial = alpha0;
 
   // PCA normals at radius alpha0, computed once per point that ever enters FDN(mp).

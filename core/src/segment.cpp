@@ -72,11 +72,23 @@ class StageClock {
   std::chrono::steady_clock::time_point start_;
 };
 
+// Largest extent (bounding-box diagonal) accepted: the stages form products of up to three
+// lengths (alpha times a covariance eigenvalue) and sums of squared lengths over all points,
+// which stay finite below this. Beyond it squared distances overflow to infinity: radius
+// searches find nothing and Eq. 1's alpha0 doubled for ever.
+constexpr double max_extent = 1e100;
+
 // Refuses clouds on which the method is undefined, naming the problem.
 void check_geometry(const Points& centred) {
+  const double extent = (centred.colwise().maxCoeff() - centred.colwise().minCoeff()).stableNorm();
+  if (!(extent <= max_extent)) {
+    std::ostringstream message;
+    message << "the points span " << extent << " units, more than the " << max_extent
+            << " allowed: squared distances would overflow; rescale the cloud";
+    throw std::invalid_argument(message.str());
+  }
   Eigen::Matrix3d covariance = centred.transpose() * centred / static_cast<double>(centred.rows());
   const Eigen::Vector3d eig = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance).eigenvalues();
-  const double extent = (centred.colwise().maxCoeff() - centred.colwise().minCoeff()).norm();
   const double magnitude = centred.cwiseAbs().maxCoeff();
   if (!(extent > 1e-12 * std::max(1.0, magnitude)) || eig[2] <= 0)
     throw std::invalid_argument("all points are identical: there is nothing to segment");

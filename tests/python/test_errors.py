@@ -21,6 +21,7 @@ POINTS = adaseg.primitives_scene(200, 0.0, 3)[0]
     (np.full((100, 3), np.nan), ValueError, "got 0 of 100"),
     (np.ones((100, 3)), ValueError, "all points are identical"),
     (np.outer(np.arange(100.0), [1, 2, 3]), ValueError, "all points lie on one line"),
+    (POINTS * 1e300, ValueError, "rescale the cloud"),  # used to hang in the radius stage
     (np.zeros((10, 3), dtype=object), TypeError, "float32 or float64 array .*got dtype object"),
     (np.array([[1, "a", 3]] * 20, dtype=object), TypeError, "dtype object"),
     (np.array([["1", "2", "3"]] * 20), TypeError, "dtype <U1"),
