@@ -526,3 +526,25 @@ TEST(Segment, RefusesNeighbourListsBeyondTheMemoryLimit) {
   params.max_neighbour_bytes = 100 * 1000 * 1000;
   EXPECT_NO_THROW(segment(scene.points, params));
 }
+
+TEST(Segment, RefusesBeforeTheRadiusStageWhenAlpha0AlreadyHoldsTooMany) {
+  // A dense clump with a few far outliers: Eq. 1's alpha0 (the diagonal over cbrt(N)) covers
+  // the whole clump, so every neighbourhood holds the whole cloud. The radius stage costs
+  // N x |FDN| as well, so the memory check runs before it (at alpha0, a lower bound of alpha).
+  Points p = uniform_box(20000, Eigen::Vector3d(-1e-3, -1e-3, -1e-3), Eigen::Vector3d(1e-3, 1e-3, 1e-3), 4);
+  for (Eigen::Index k = 0; k < 10; ++k) p.row(k) << 1000.0 * (k % 2 ? 1 : -1), 100.0 * k, -50.0 * k;
+  Params params = single_threaded();
+  params.max_neighbour_bytes = 1000u * 1000u * 1000u;  // the lists need about 1.8 GB
+  std::vector<std::string> stages;
+  try {
+    segment(p, params, [&](const std::string& stage, double) {
+      if (stages.empty() || stages.back() != stage) stages.push_back(stage);
+      return true;
+    });
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("at least"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("initial radius alpha0"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(stages.back(), "neighbourhood radius");
+}

@@ -97,8 +97,10 @@ void check_geometry(const Points& centred) {
 }
 
 // Estimates the size of the FDN lists from a sample of points and refuses, before any
-// allocation, a cloud whose lists would not fit.
-void check_neighbour_memory(const NeighbourIndex& index, double radius, std::size_t limit) {
+// allocation, a cloud whose lists would not fit. With at_least, radius is a lower bound of
+// the final alpha (so is the estimate).
+void check_neighbour_memory(const NeighbourIndex& index, double radius, std::size_t limit,
+                            bool at_least = false) {
   if (limit == 0) {
     const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
     limit = pages > 0 && page > 0 ? static_cast<std::size_t>(pages) * static_cast<std::size_t>(page) / 2
@@ -114,8 +116,9 @@ void check_neighbour_memory(const NeighbourIndex& index, double radius, std::siz
   if (bytes > static_cast<double>(limit)) {
     std::ostringstream message;
     message.precision(3);
-    message << "the neighbour lists would need about " << bytes / (1 << 30) << " GiB (" << n
-            << " points, about " << sampled / count << " neighbours each at alpha " << radius
+    message << "the neighbour lists would need " << (at_least ? "at least " : "about ")
+            << bytes / (1 << 30) << " GiB (" << n << " points, about " << sampled / count
+            << " neighbours each at " << (at_least ? "the initial radius alpha0 " : "alpha ") << radius
             << "), more than the " << static_cast<double>(limit) / (1 << 30)
             << " GiB allowed; thin the cloud (e.g. a voxel grid) or raise max_neighbour_bytes";
     throw std::invalid_argument(message.str());
@@ -181,6 +184,12 @@ Analysis analyse(const PointsView& points, const Params& params, const ProgressC
   work->index = std::make_unique<NeighbourIndex>(work->points);
 
   clock.begin("neighbourhood radius");
+  // alpha only grows from Eq. 1's alpha0, so lists too large at alpha0 are refused now: the
+  // radius search below costs N x |FDN| too (a dense clump with a few far outliers, where
+  // alpha0 covers the whole clump, took 40 s at 70000 points, growing as N^2, before the
+  // check after it refused it).
+  check_neighbour_memory(*work->index, initial_radius(work->points), params.max_neighbour_bytes,
+                         /*at_least=*/true);
   const NeighbourhoodRadius radius = neighbourhood_radius(*work->index, params.radius);
   analysis.initial_radius = radius.initial;
   analysis.radius = radius.radius;
