@@ -91,6 +91,17 @@ void add_property(adaseg::PointCloud& cloud, const std::string& name, py::handle
   cloud.set_property(name, type, std::move(values));
 }
 
+// Sets a Python exception of that type from a core message. The message starts with the
+// file's path, which need not be UTF-8: it is decoded as os.fsdecode decodes paths (undecodable
+// bytes as surrogates), so that str(error) holds os.fsdecode(path); PyErr_SetString would
+// raise UnicodeDecodeError instead.
+void set_error(PyObject* type, const std::string& what) {
+  PyObject* message = PyUnicode_DecodeFSDefaultAndSize(what.data(), static_cast<Py_ssize_t>(what.size()));
+  if (!message) return;  // the decoding error is set instead
+  PyErr_SetObject(type, message);
+  Py_DECREF(message);
+}
+
 // Runs a reader or writer without the GIL; its failures become InputError (bad input),
 // OSError (any other runtime failure: unwritable folder, full disk) or ValueError.
 template <class Call>
@@ -108,11 +119,11 @@ void run_io(Call&& call) {
   try {
     std::rethrow_exception(failure);
   } catch (const adaseg::InputError& e) {
-    PyErr_SetString(input_error_type, e.what());
-  } catch (const std::invalid_argument&) {
-    throw;
+    set_error(input_error_type, e.what());
+  } catch (const std::invalid_argument& e) {
+    set_error(PyExc_ValueError, e.what());
   } catch (const std::runtime_error& e) {
-    PyErr_SetString(PyExc_OSError, e.what());
+    set_error(PyExc_OSError, e.what());
   }
   throw py::error_already_set();
 }

@@ -96,6 +96,21 @@ def test_read_errors(tmp_path):
         adaseg.read(unknown)
 
 
+def test_errors_name_a_non_utf8_path_as_os_fsdecode_does(tmp_path, small_scene):
+    """A file name that is not UTF-8 used to turn every error into a UnicodeDecodeError."""
+    folder = os.fsencode(tmp_path)
+    garbage = os.path.join(folder, b"bad_\xff.ply")
+    with open(garbage, "wb") as f:
+        f.write(b"not a ply file\n")
+    for path in (garbage, os.fsdecode(garbage)):
+        with pytest.raises(adaseg.InputError) as info:
+            adaseg.read(path)
+        assert os.fsdecode(garbage) + ": not a PLY file" in str(info.value)
+    with pytest.raises(OSError, match="cannot create a temporary file") as info:
+        adaseg.write(os.path.join(folder, b"no_\xfe", b"out.ply"), small_scene[0])
+    assert os.fsdecode(os.path.join(folder, b"no_\xfe")) in str(info.value)
+
+
 def test_write_errors(tmp_path, small_scene):
     points = small_scene[0]
     with pytest.raises(OSError):
