@@ -32,11 +32,13 @@ def inputs(work):
     return hostile.write_inputs(work / "inputs")
 
 
+# Without the command line or MeshLab the fixtures give the reason instead of results, and
+# each test skips naming its case (pytest -ra lists every one).
 @pytest.fixture(scope="module")
 def cli_results(work, inputs):
     cli = hostile.find_cli()
     if cli is None:
-        pytest.skip("the C++ command line is not built (scripts/build, or set ADASEG_CLI)")
+        return "the C++ command line is not built (scripts/build, or set ADASEG_CLI)"
     return hostile.run_cli(hostile.CASES, work, inputs, cli)
 
 
@@ -49,8 +51,14 @@ def python_results(work, inputs):
 def meshlab_results(work, inputs):
     plugin, why = hostile.find_meshlab()
     if plugin is None:
-        pytest.skip(f"MeshLab cases: {why}")
+        return why
     return hostile.run_meshlab(hostile.CASES, work, inputs, plugin)
+
+
+def result_of(results, case, entry):
+    if isinstance(results, str):
+        pytest.skip(f"{entry} case {case.name}: {results}")
+    return results[case.name]
 
 
 def expect_no_crash(r):
@@ -78,7 +86,7 @@ def named_path(case, r):
 
 @pytest.mark.parametrize("case", cases("cli"))
 def test_command_line(case, cli_results):
-    r = cli_results[case.name]
+    r = result_of(cli_results, case, "command line")
     expect_no_crash(r)
     if case.expect == "segments":
         assert r["exit"] == 0, r["stderr"]
@@ -114,7 +122,7 @@ def test_python(case, python_results):
 
 @pytest.mark.parametrize("case", cases("meshlab"))
 def test_meshlab(case, meshlab_results):
-    r = meshlab_results[case.name]
+    r = result_of(meshlab_results, case, "MeshLab")
     assert r["outcome"] not in ("timeout", "crashed", "unknown"), \
         f"meshlabserver {r['outcome']} after loading the file (our filter's run):\n{r['log']}"
     expected, parts = case.meshlab_expect or (case.expect, case.message)
