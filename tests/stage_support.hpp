@@ -5,6 +5,7 @@
 
 #include "adaseg/neighbours.hpp"
 #include "adaseg/point_cloud.hpp"
+#include "adaseg/progress.hpp"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -18,6 +19,12 @@
 namespace adaseg_test {
 
 using adaseg::Points;
+
+// One thread, no progress, never cancelled: for calling a stage on its own.
+inline adaseg::Execution& serial() {
+  static thread_local adaseg::Execution execution(1);
+  return execution;
+}
 
 // Uniform points in the box [low, high].
 inline Points uniform_box(std::size_t n, const Eigen::Vector3d& low, const Eigen::Vector3d& high,

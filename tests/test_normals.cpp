@@ -34,7 +34,7 @@ std::unique_ptr<Stage> make_stage(Points points, double alpha = 0) {
   auto s = std::make_unique<Stage>();
   s->points = std::move(points);
   s->index = std::make_unique<NeighbourIndex>(s->points);
-  s->alpha = alpha > 0 ? alpha : neighbourhood_radius(*s->index).radius;
+  s->alpha = alpha > 0 ? alpha : neighbourhood_radius(*s->index, {}, serial()).radius;
   Execution execution(1);
   s->fdn = radius_neighbourhoods(*s->index, s->alpha, execution);
   s->moments = local_moments(s->points, s->fdn, execution);

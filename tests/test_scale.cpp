@@ -229,7 +229,7 @@ TEST(NeighbourhoodRadius, RegularPlanarGrid) {
   // adds (1/K) x (a theta-weighted mean distance < alpha): alpha moves a few percent at most.
   const Points g = grid(61, 41, 1, 1.0);
   const NeighbourIndex index(g);
-  const NeighbourhoodRadius r = neighbourhood_radius(index);
+  const NeighbourhoodRadius r = neighbourhood_radius(index, {}, serial());
   EXPECT_NEAR(r.initial, initial_radius(g), 1e-12);  // enough neighbours: no doubling
   EXPECT_GT(r.radius, r.initial);
   EXPECT_LT(r.radius, 1.03 * r.initial);
@@ -248,7 +248,7 @@ TEST(NeighbourhoodRadius, FirstStepByHand) {
   const NeighbourIndex index(g);
   NeighbourhoodRadiusParams one_step;
   one_step.max_iterations = 1;
-  const NeighbourhoodRadius r = neighbourhood_radius(index, one_step);
+  const NeighbourhoodRadius r = neighbourhood_radius(index, one_step, serial());
   const double a0 = r.initial;
   double wr = 0, w = 0;
   std::size_t k = 0;
@@ -272,8 +272,8 @@ TEST(NeighbourhoodRadius, ScalesWithTheCloud) {
   for (Eigen::Index i = 0; i < p.rows(); ++i) p(i, 2) += 0.2 * std::sin(p(i, 0)) * std::cos(p(i, 1));
   const Points big = p * 1000.0;
   const NeighbourIndex small_index(p), big_index(big);
-  const NeighbourhoodRadius a = neighbourhood_radius(small_index);
-  const NeighbourhoodRadius b = neighbourhood_radius(big_index);
+  const NeighbourhoodRadius a = neighbourhood_radius(small_index, {}, serial());
+  const NeighbourhoodRadius b = neighbourhood_radius(big_index, {}, serial());
   EXPECT_NEAR(b.radius, 1000.0 * a.radius, 1e-9 * b.radius);
   EXPECT_NEAR(b.initial, 1000.0 * a.initial, 1e-9 * b.initial);
   EXPECT_EQ(a.median_point, b.median_point);
@@ -285,7 +285,7 @@ TEST(NeighbourhoodRadius, GridScaledBy1000) {
   const Points g = grid(61, 41, 1, 1.0);
   const Points big = g * 1000.0;
   const NeighbourIndex a_index(g), b_index(big);
-  const NeighbourhoodRadius a = neighbourhood_radius(a_index), b = neighbourhood_radius(b_index);
+  const NeighbourhoodRadius a = neighbourhood_radius(a_index, {}, serial()), b = neighbourhood_radius(b_index, {}, serial());
   EXPECT_NEAR(b.radius, 1000.0 * a.radius, 1e-9 * b.radius);
   EXPECT_EQ(a.median_neighbours, b.median_neighbours);
 }
@@ -305,7 +305,7 @@ TEST(NeighbourhoodRadius, SparseMedianNeighbourhoodDoublesAlpha0) {
   p.row(800) << 0, 0, 0;
   const NeighbourIndex index(p);
   NeighbourhoodRadiusParams params;
-  const NeighbourhoodRadius r = neighbourhood_radius(index, params);
+  const NeighbourhoodRadius r = neighbourhood_radius(index, params, serial());
   ASSERT_EQ(r.median_point, 800);
   EXPECT_GT(r.initial, initial_radius(p));
   EXPECT_GE(index.count_within(p.row(r.median_point).data(), r.initial), params.min_neighbours);
@@ -321,5 +321,23 @@ TEST(NeighbourhoodRadius, OverflowingSquaredDistancesThrowInsteadOfDoublingForEv
   // used to be doubled for ever (to infinity, and on).
   const Points p = uniform_box(500, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 0.1), 5) * 1e300;
   const NeighbourIndex index(p);
-  EXPECT_THROW(neighbourhood_radius(index), std::invalid_argument);
+  EXPECT_THROW(neighbourhood_radius(index, {}, serial()), std::invalid_argument);
+}
+
+TEST(NeighbourhoodRadius, ReportsAndStopsWhenCancelledMidStage) {
+  // A clump inside alpha0 and a few far points: FDN(mp) holds the clump, so the stage
+  // computes a normal for each of its points (N^2 work in all); it must poll between them.
+  Points p = uniform_box(3000, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 0.1), 8) * 1e-3;
+  p.conservativeResize(3010, 3);
+  for (int i = 0; i < 10; ++i) p.row(3000 + i) << 1000.0 * (i + 1), 0, 0;
+  const NeighbourIndex index(p);
+  int calls = 0;
+  Execution execution(1, [&](const std::string&, double fraction) {
+    EXPECT_GE(fraction, 0.0);
+    EXPECT_LE(fraction, 1.0);
+    return ++calls < 3;
+  });
+  execution.begin_stage("neighbourhood radius");
+  EXPECT_THROW(neighbourhood_radius(index, {}, execution), Cancelled);
+  EXPECT_EQ(calls, 3) << "no report after the one that cancelled";
 }

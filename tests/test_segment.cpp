@@ -7,6 +7,7 @@
 #include "adaseg/synthetic.hpp"
 #include "stage_support.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -290,8 +291,9 @@ TEST(Segment, DegenerateCloudsThrow) {
   EXPECT_THROW(segment(line.rowwise() + Eigen::RowVector3d(1e6, -1e6, 1e6)), std::invalid_argument);
 }
 
-TEST(Segment, HugeCoordinatesAreRefusedNotAHang) {
-  // 1e300 (finite, but squared distances are not) used to hang in the radius stage.
+TEST(Segment, ExtentsBeyond1e100OrBelow1eMinus100AreRefusedBetweenScaleFree) {
+  // 1e300 (finite, but squared distances are not) used to hang in the radius stage (found by
+  // the hostile-input table).
   const Points p = primitives_scene(1000, 0, 1).points;
   for (double scale : {1e300, 1e200, 1e101}) {
     try {
@@ -307,11 +309,25 @@ TEST(Segment, HugeCoordinatesAreRefusedNotAHang) {
   far.row(0) << 1.7e308, 0, 0;
   far.row(1) << -1.7e308, 0, 0;
   EXPECT_THROW(segment(far, single_threaded()), std::invalid_argument);
-  // Below the limit the result does not depend on the scale.
+  // Nor those too small for their squares (and cubes) to stay normal numbers.
+  try {
+    segment(p * 1e-101, single_threaded());
+    FAIL() << "no error at scale 1e-101";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("less than the 1e-100 allowed")) << e.what();
+  }
+  // Between the limits the result does not depend on the scale: not even a cloud 1e-13 across
+  // is "all identical" (that is judged against the coordinates' magnitude, not absolutely).
   const Result one = segment(p, single_threaded());
-  const Result big = segment(p * 1e90, single_threaded());
-  EXPECT_EQ(big.labels, one.labels);
-  EXPECT_NEAR(big.analysis.radius, 1e90 * one.analysis.radius, 1e-9 * big.analysis.radius);
+  for (double scale : {1e90, 1e-13, 1e-90}) {
+    const Result scaled = segment(p * scale, single_threaded());
+    EXPECT_EQ(scaled.labels, one.labels) << "scale " << scale;
+    EXPECT_NEAR(scaled.analysis.radius, scale * one.analysis.radius, 1e-9 * scaled.analysis.radius);
+  }
+  // The same 1e-13 differences 1e6 from the origin are rounding: one point.
+  Points offset = p * 1e-13;
+  offset.rowwise() += Eigen::RowVector3d(1e6, 0, 0);
+  EXPECT_THROW(segment(offset, single_threaded()), std::invalid_argument);
 }
 
 TEST(Segment, InvalidParametersThrow) {

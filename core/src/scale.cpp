@@ -73,7 +73,8 @@ double theta(double r, double alpha) {
 }  // namespace
 
 NeighbourhoodRadius neighbourhood_radius(const NeighbourIndex& index,
-                                         const NeighbourhoodRadiusParams& params) {
+                                         const NeighbourhoodRadiusParams& params,
+                                         Execution& execution) {
   const Points& points = index.points();
   NeighbourhoodRadius result;
   result.initial = initial_radius(points);
@@ -96,9 +97,11 @@ NeighbourhoodRadius neighbourhood_radius(const NeighbourIndex& index,
   // PCA normals at radius alpha0, computed once per point that ever enters FDN(mp).
   std::unordered_map<std::uint32_t, Eigen::Vector3d> normal_cache;
   std::vector<std::uint32_t> scratch;
+  double done = 0;  // fraction of max_iterations
   auto normal_at = [&](std::uint32_t i) -> const Eigen::Vector3d& {
     auto found = normal_cache.find(i);
     if (found != normal_cache.end()) return found->second;
+    if (normal_cache.size() % 64 == 0 && !execution.report(done)) throw Cancelled();
     index.within(points.row(i).data(), alpha0, scratch);
     const Moments m = moments_of(points, scratch.data(), scratch.data() + scratch.size());
     return normal_cache.emplace(i, m.smallest_axis).first->second;
@@ -121,6 +124,7 @@ NeighbourhoodRadius neighbourhood_radius(const NeighbourIndex& index,
     const double step = weight_sum > 0 ? weighted / weight_sum / static_cast<double>(k) : 0.0;
     alpha += step;
     result.iterations = it + 1;
+    done = static_cast<double>(result.iterations) / params.max_iterations;
     index.within(mp, alpha, around);
     if (around.size() == k) break;
     k = around.size();

@@ -72,14 +72,17 @@ class StageClock {
   std::chrono::steady_clock::time_point start_;
 };
 
-// Largest extent (bounding-box diagonal) accepted: the stages form products of up to three
-// lengths (alpha times a covariance eigenvalue) and sums of squared lengths over all points,
-// which stay finite below this. Beyond it squared distances overflow to infinity: radius
-// searches find nothing and Eq. 1's alpha0 doubled for ever.
-constexpr double max_extent = 1e100;
+// Extents (bounding-box diagonal) accepted: the stages form products of up to three lengths
+// (alpha times a covariance eigenvalue) and sums of squared lengths over all points, which
+// stay finite and normal in between. Beyond the largest, squared distances overflow to
+// infinity: radius searches find nothing and Eq. 1's alpha0 doubled for ever.
+constexpr double min_extent = 1e-100, max_extent = 1e100;
 
-// Refuses clouds on which the method is undefined, naming the problem.
-void check_geometry(const Points& centred) {
+// Refuses clouds on which the method is undefined, naming the problem. offset: the largest
+// absolute coordinate of the centroid taken off, against which "identical" is judged (points
+// 1e6 from the origin that differ by 1e-12 are one point given in double precision; points
+// 1e-13 apart at the origin are not).
+void check_geometry(const Points& centred, double offset) {
   const double extent = (centred.colwise().maxCoeff() - centred.colwise().minCoeff()).stableNorm();
   if (!(extent <= max_extent)) {
     std::ostringstream message;
@@ -89,9 +92,15 @@ void check_geometry(const Points& centred) {
   }
   Eigen::Matrix3d covariance = centred.transpose() * centred / static_cast<double>(centred.rows());
   const Eigen::Vector3d eig = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance).eigenvalues();
-  const double magnitude = centred.cwiseAbs().maxCoeff();
-  if (!(extent > 1e-12 * std::max(1.0, magnitude)) || eig[2] <= 0)
+  const double magnitude = offset + centred.cwiseAbs().maxCoeff();
+  if (!(extent > 1e-12 * magnitude) || eig[2] <= 0)
     throw std::invalid_argument("all points are identical: there is nothing to segment");
+  if (extent < min_extent) {
+    std::ostringstream message;
+    message << "the points span " << extent << " units, less than the " << min_extent
+            << " allowed: squared distances would underflow; rescale the cloud";
+    throw std::invalid_argument(message.str());
+  }
   if (eig[1] <= 1e-12 * eig[2])
     throw std::invalid_argument("all points lie on one line: normals are undefined");
 }
@@ -172,7 +181,7 @@ Analysis analyse(const PointsView& points, const Params& params, const ProgressC
   Points finite(static_cast<Eigen::Index>(analysis.finite_points.size()), 3);
   for (std::size_t k = 0; k < analysis.finite_points.size(); ++k)
     finite.row(static_cast<Eigen::Index>(k)) = points.row(analysis.finite_points[k]) - shift;
-  check_geometry(finite);
+  check_geometry(finite, shift.cwiseAbs().maxCoeff());
   const std::vector<std::uint32_t> order = spatial_order(finite);
   work->points.resize(finite.rows(), 3);
   work->input_index.resize(order.size());
@@ -190,7 +199,7 @@ Analysis analyse(const PointsView& points, const Params& params, const ProgressC
   // check after it refused it).
   check_neighbour_memory(*work->index, initial_radius(work->points), params.max_neighbour_bytes,
                          /*at_least=*/true);
-  const NeighbourhoodRadius radius = neighbourhood_radius(*work->index, params.radius);
+  const NeighbourhoodRadius radius = neighbourhood_radius(*work->index, params.radius, execution);
   analysis.initial_radius = radius.initial;
   analysis.radius = radius.radius;
 

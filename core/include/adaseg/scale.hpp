@@ -3,6 +3,7 @@
 
 #include "adaseg/neighbours.hpp"
 #include "adaseg/point_cloud.hpp"
+#include "adaseg/progress.hpp"
 
 #include <Eigen/Core>
 
@@ -38,8 +39,10 @@ struct NeighbourhoodRadiusParams {
 
 // Eqs. 1-3: alpha_i = alpha_{i-1} + dL, dL = (1/K) sum w_i r_i / sum w_i over FDN(mp),
 // w_i = theta(r_i) phi(n_mp, n_i), until K = |FDN(mp)| stops changing. Normals here are PCA
-// normals at radius alpha0.
+// normals at radius alpha0. Reports the fraction of max_iterations done and polls for
+// cancellation between normals: where FDN(mp) holds most of the cloud this stage costs N^2.
 NeighbourhoodRadius neighbourhood_radius(const NeighbourIndex& index,
-                                         const NeighbourhoodRadiusParams& params = {});
+                                         const NeighbourhoodRadiusParams& params,
+                                         Execution& execution);
 
 }  // namespace adaseg
