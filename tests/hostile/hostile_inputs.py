@@ -418,40 +418,41 @@ def _output_for(case: Case, out_dir: bytes, input_path: bytes) -> bytes:
     return out
 
 
-def _run_cli_case(case: Case, work: Path, input_path: bytes, cli: str) -> Dict[str, Any]:
-    out_dir = os.fsencode(work / "cli" / case.name)
+def _run_command(command: Sequence[bytes], case: Case, out_dir: bytes, input_path: bytes) -> Dict[str, Any]:
+    """Runs COMMAND segment IN -o OUT for a case, OUT in a fresh out_dir: the outcome, its
+    stderr, and what it left beside the output and the input (new_files: new in out_dir;
+    changed_files: created, changed or removed in either folder)."""
     shutil.rmtree(out_dir, ignore_errors=True)
     os.makedirs(out_dir)
     out = _output_for(case, out_dir, input_path)
-    input_dir = os.path.dirname(input_path)
-    before = (listing(out_dir), listing(input_dir))
+    folders = (out_dir, os.path.dirname(input_path))
+    before = [listing(d) for d in folders]
     start = time.monotonic()
     try:
-        run = subprocess.run([os.fsencode(cli), b"segment", input_path, b"-o", out],
-                             capture_output=True, timeout=TIMEOUT)
+        run = subprocess.run([*command, b"segment", input_path, b"-o", out], capture_output=True,
+                             timeout=TIMEOUT)
     except subprocess.TimeoutExpired:
         return {"outcome": "timeout", "seconds": TIMEOUT}
     seconds = time.monotonic() - start
+    after = [listing(d) for d in folders]
     stderr = run.stderr.decode("utf-8", "surrogateescape")
-    after = (listing(out_dir), listing(input_dir))
-    result: Dict[str, Any] = {
-        "exit": run.returncode, "signal": signal_name(run.returncode), "seconds": seconds,
-        "message": first_message(stderr), "stderr": stderr,
-        "input": os.fsdecode(input_path), "output": os.fsdecode(out),
-    }
-    if run.returncode == 0:
-        result["outcome"] = "segmented"
-        m = re.search(r"(\d+) segments", stderr)
+    changed = [os.fsdecode(k) for b, a in zip(before, after) for k in set(a) | set(b) if a.get(k) != b.get(k)]
+    died_of = signal_name(run.returncode)
+    return {"outcome": "segmented" if run.returncode == 0 else "crashed" if died_of else "refused",
+            "exit": run.returncode, "signal": died_of, "seconds": seconds,
+            "message": first_message(stderr), "stderr": stderr,
+            "input": os.fsdecode(input_path), "output": os.fsdecode(out),
+            "new_files": sorted(os.fsdecode(k) for k in after[0] if k not in before[0]),
+            "changed_files": sorted(changed)}
+
+
+def _run_cli_case(case: Case, work: Path, input_path: bytes, cli: str) -> Dict[str, Any]:
+    result = _run_command([os.fsencode(cli)], case, os.fsencode(work / "cli" / case.name), input_path)
+    if result["outcome"] == "segmented":
+        m = re.search(r"(\d+) segments", result["stderr"])
         result["segments"] = int(m.group(1)) if m else None
-        new = {k for k in after[0] if k not in before[0]}
-        result["new_files"] = sorted(os.fsdecode(k) for k in new)
-        if os.path.exists(out):
-            result.update(_labels_summary(out, input_path))
-    else:
-        result["outcome"] = "crashed" if result["signal"] else "refused"
-        changed = [os.fsdecode(k) for k in set(after[0]) | set(before[0]) if after[0].get(k) != before[0].get(k)]
-        changed += [os.fsdecode(k) for k in set(after[1]) | set(before[1]) if after[1].get(k) != before[1].get(k)]
-        result["changed_files"] = sorted(changed)
+        if os.path.exists(os.fsencode(result["output"])):
+            result.update(_labels_summary(os.fsencode(result["output"]), input_path))
     return result
 
 
@@ -530,24 +531,10 @@ def run_python(cases: Sequence[Case], work: Path, inputs: Dict[str, bytes],
 
 
 def _run_python_cli(case: Case, work: Path, input_path: bytes, python: str) -> Dict[str, Any]:
-    out_dir = os.fsencode(work / "python-cli" / case.name)
-    shutil.rmtree(out_dir, ignore_errors=True)
-    os.makedirs(out_dir)
-    out = _output_for(case, out_dir, input_path)
-    before = (listing(out_dir), listing(os.path.dirname(input_path)))
-    start = time.monotonic()
-    try:
-        run = subprocess.run([os.fsencode(python), b"-m", b"adaseg", b"segment", input_path, b"-o", out],
-                             capture_output=True, timeout=TIMEOUT)
-    except subprocess.TimeoutExpired:
-        return {"outcome": "timeout", "seconds": TIMEOUT}
-    after = (listing(out_dir), listing(os.path.dirname(input_path)))
-    stderr = run.stderr.decode("utf-8", "surrogateescape")
-    changed = [os.fsdecode(k) for b, a in zip(before, after) for k in set(a) | set(b) if a.get(k) != b.get(k)]
-    return {"outcome": "crashed" if run.returncode < 0 else "refused" if run.returncode else "segmented",
-            "exit": run.returncode, "signal": signal_name(run.returncode), "python_cli": True,
-            "seconds": time.monotonic() - start, "message": first_message(stderr), "stderr": stderr,
-            "changed_files": sorted(changed), "input": os.fsdecode(input_path), "output": os.fsdecode(out)}
+    result = _run_command([os.fsencode(python), b"-m", b"adaseg"], case,
+                          os.fsencode(work / "python-cli" / case.name), input_path)
+    result["python_cli"] = True
+    return result
 
 
 # ----------------------------------------------------------------------------- MeshLab
