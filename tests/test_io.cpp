@@ -1153,3 +1153,15 @@ TEST(FoundByFuzzing, AnEmptyCloudIsWrittenWithoutPointerArithmeticOnNull) {
   adaseg::write_ply(dir + "/out.ply", empty);
   expect_same(adaseg::read_ply(dir + "/out.ply"), empty);
 }
+
+TEST(FoundByFuzzing, OffValuesAfterAFacesIndicesAreRefusedNotReadAsTheNextFace) {
+  // OpenMesh reads OFF faces as one stream of numbers: a face colour, or any value after the
+  // indices, was taken for the next face's vertex count ("3 0 1 2 400000000": 400 million
+  // indices read, 1.6 GB; tests/fuzz/regressions/mesh/ has the input that found it).
+  const std::string dir = test_dir();
+  for (const std::string face : {"3 0 1 2 400000000", "3 0 1 2 255 0 0", "0 7"}) {
+    const std::string off = write_file(dir + "/extra.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n" + face + "\n");
+    expect_input_error(off, {"line 7: face 1: values after its", "OpenMesh would read them as the next face"});
+    EXPECT_THROW(adaseg::read_mesh_with_faces(off), InputError) << face;
+  }
+}

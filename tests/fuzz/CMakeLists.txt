@@ -1,11 +1,11 @@
-# One fuzz target per reader (PLY, PCD, XYZ/TXT, .seg) and one for segment on small clouds.
+# One fuzz target per reader (PLY, PCD, XYZ/TXT, .seg; OFF/OBJ/STL as "mesh") and one for
+# segment on small clouds.
 #
 # With ADASEG_BUILD_FUZZERS (clang; scripts/fuzz) they are libFuzzer binaries, built with
 # AddressSanitizer and UndefinedBehaviorSanitizer like the library under them. Otherwise each
 # is linked with replay_main.cpp and CTest runs it over the seed corpus (seeds/<target>/, made
 # from valid files by make-seeds) and every input that once crashed it (regressions/<target>/).
-set(adaseg_fuzz_readers ply pcd xyz seg)
-set(adaseg_fuzz_targets ${adaseg_fuzz_readers} segment)
+set(adaseg_fuzz_targets ply pcd xyz seg mesh segment)
 
 foreach(target IN LISTS adaseg_fuzz_targets)
   if(target STREQUAL "segment")
@@ -24,7 +24,9 @@ foreach(target IN LISTS adaseg_fuzz_targets)
     endif()
     add_test(NAME fuzz_replay.${target} COMMAND fuzz_${target} ${inputs})
   endif()
-  if(NOT target STREQUAL "segment")
+  if(target STREQUAL "mesh")
+    target_compile_definitions(fuzz_${target} PRIVATE ADASEG_FUZZ_MESH)
+  elseif(NOT target STREQUAL "segment")
     target_compile_definitions(fuzz_${target} PRIVATE ADASEG_FUZZ_PARSE=parse_${target})
   endif()
   target_link_libraries(fuzz_${target} PRIVATE adaseg)

@@ -241,6 +241,11 @@ CASES: List[Case] = [
          _file("text.xyz", lambda: "\n".join(
              r if i != 4 else "0.1 abc 0.3" for i, r in enumerate(xyz_rows(three_planes(40)))).encode()),
          "refused", message=("line 5", "'abc' is not a number")),
+    Case("off_face_trailing_value", "OFF of 3000 points whose first face line is '3 0 1 2 400000000' "
+         "(OpenMesh would read the value as the next face's vertex count)",
+         _file("trailing.off", lambda: ("OFF\n3000 2 0\n" + "\n".join(xyz_rows(three_planes())) +
+                                        "\n3 0 1 2 400000000\n3 0 1 2\n").encode()),
+         "refused", message=("line 3003: face 0: values after its 3 vertex indices",)),
     Case("nonfinite_all", "binary PLY of 50 points, every one with a NaN or infinite coordinate",
          _file("nan_all.ply", lambda: ply_bytes(_nan_all())), "refused", by="core",
          message=("need at least 16 points with finite coordinates, got 0 of 50",),

@@ -234,10 +234,14 @@ std::uint64_t check_off(const std::string& path, std::string_view text, OffHeade
         throw fail(lines.number(), "face " + std::to_string(f) + ": " + quoted(tokens[t]) +
                                        " is not a vertex index below " + std::to_string(n_vertices));
     }
-    for (std::size_t t = 1 + corners; t < tokens.size(); ++t)
-      if (!is_number(tokens[t]))
-        throw fail(lines.number(), "face " + std::to_string(f) + ": " + quoted(tokens[t]) +
-                                       " is not a number");
+    // OpenMesh reads the faces as one stream of numbers, so a value after a face's indices
+    // (a face colour, say) would be taken for the next face's vertex count: found by fuzzing,
+    // "3 0 1 2 400000000" made it read 400 million indices (1.6 GB).
+    if (tokens.size() > 1 + corners)
+      throw fail(lines.number(), "face " + std::to_string(f) + ": values after its " +
+                                     std::to_string(corners) + " vertex indices (a face colour?) are not "
+                                     "supported: OpenMesh would read them as the next face; remove them, "
+                                     "or save the mesh as PLY");
   }
   if (lines.next_nonblank(line))
     throw fail(lines.number(), "more data than the header's " + std::to_string(n_vertices) +
