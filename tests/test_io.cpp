@@ -1165,3 +1165,15 @@ TEST(FoundByFuzzing, OffValuesAfterAFacesIndicesAreRefusedNotReadAsTheNextFace) 
     EXPECT_THROW(adaseg::read_mesh_with_faces(off), InputError) << face;
   }
 }
+
+TEST(FoundByFuzzing, CoffFloatColoursOutsideZeroToOneAreClampedNotCastUndefined) {
+  // OpenMesh's float-to-byte colour cast of 6375.5 was undefined behaviour (UBSan; input in
+  // tests/fuzz/regressions/mesh/coff-colour-out-of-range-cast-to-a-byte.bin).
+  const std::string path = write_file(test_dir() + "/f.off",
+                                      "COFF\n3 1 0\n0 0 0 0.5 2.5 -1\n1 0 0 0.5 0.5 0.5\n0 1 0 1.0 1.0 1.0\n3 0 1 2\n");
+  const PointCloud cloud = adaseg::read_point_cloud(path);
+  ASSERT_NE(cloud.find_property("green"), nullptr);
+  EXPECT_EQ(cloud.find_property("red")->values, (std::vector<double>{128, 128, 255}));
+  EXPECT_EQ(cloud.find_property("green")->values, (std::vector<double>{255, 128, 255}));
+  EXPECT_EQ(cloud.find_property("blue")->values, (std::vector<double>{0, 128, 255}));
+}

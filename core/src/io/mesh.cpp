@@ -44,6 +44,8 @@ using Mesh = OpenMesh::PolyMesh_ArrayKernelT<MeshTraits>;
 // ImporterT does, and which would add points that are not in the file).
 // With keep_faces, the faces' vertex indices are recorded as read, in file order.
 class VertexImporter : public OpenMesh::IO::ImporterT<Mesh> {
+  static float unit(float x) { return x > 0 ? (x < 1 ? x : 1) : 0; }  // NaN: 0
+
  public:
   explicit VertexImporter(Mesh& mesh, MeshFaces* keep_faces = nullptr)
       : OpenMesh::IO::ImporterT<Mesh>(mesh), keep_(keep_faces) {}
@@ -60,6 +62,21 @@ class VertexImporter : public OpenMesh::IO::ImporterT<Mesh> {
   void add_face_texcoords(OpenMesh::FaceHandle, OpenMesh::VertexHandle,
                           const std::vector<OpenMesh::Vec3f>&) override {}
   void set_face_texindex(OpenMesh::FaceHandle, int) override {}
+  // No face is made, so no face colour is kept (ImporterT would index the mesh's face
+  // colours with the invalid handle add_face returns).
+  void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec3uc&) override {}
+  void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec4uc&) override {}
+  void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec3f&) override {}
+  void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec4f&) override {}
+  // OpenMesh's float-to-byte colour cast is undefined outside [0, 1] (UBSan, found by
+  // fuzzing: a COFF colour it took for a float, 25 becoming 6375.5); NaN is taken as 0.
+  using OpenMesh::IO::ImporterT<Mesh>::set_color;
+  void set_color(OpenMesh::VertexHandle v, const OpenMesh::Vec3f& c) override {
+    OpenMesh::IO::ImporterT<Mesh>::set_color(v, OpenMesh::Vec3f(unit(c[0]), unit(c[1]), unit(c[2])));
+  }
+  void set_color(OpenMesh::VertexHandle v, const OpenMesh::Vec4f& c) override {
+    OpenMesh::IO::ImporterT<Mesh>::set_color(v, OpenMesh::Vec4f(unit(c[0]), unit(c[1]), unit(c[2]), unit(c[3])));
+  }
   std::size_t faces() const { return faces_; }
 
  private:
