@@ -44,11 +44,9 @@ using Mesh = OpenMesh::PolyMesh_ArrayKernelT<MeshTraits>;
 // ImporterT does, and which would add points that are not in the file).
 // With keep_faces, the faces' vertex indices are recorded as read, in file order.
 class VertexImporter : public OpenMesh::IO::ImporterT<Mesh> {
-  static float unit(float x) { return x > 0 ? (x < 1 ? x : 1) : 0; }  // NaN: 0
-
  public:
   explicit VertexImporter(Mesh& mesh, MeshFaces* keep_faces = nullptr)
-      : OpenMesh::IO::ImporterT<Mesh>(mesh), keep_(keep_faces) {}
+      : OpenMesh::IO::ImporterT<Mesh>(mesh), mesh_(mesh), keep_(keep_faces) {}
   OpenMesh::FaceHandle add_face(const VHandles& vertices) override {
     ++faces_;
     if (keep_) {
@@ -69,17 +67,20 @@ class VertexImporter : public OpenMesh::IO::ImporterT<Mesh> {
   void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec3f&) override {}
   void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec4f&) override {}
   // OpenMesh's float-to-byte colour cast is undefined outside [0, 1] (UBSan, found by
-  // fuzzing: a COFF colour it took for a float, 25 becoming 6375.5); NaN is taken as 0.
+  // fuzzing: a COFF colour it took for a float, 25 becoming 6375.5): clamped here, NaN as 0.
   using OpenMesh::IO::ImporterT<Mesh>::set_color;
-  void set_color(OpenMesh::VertexHandle v, const OpenMesh::Vec3f& c) override {
-    OpenMesh::IO::ImporterT<Mesh>::set_color(v, OpenMesh::Vec3f(unit(c[0]), unit(c[1]), unit(c[2])));
-  }
-  void set_color(OpenMesh::VertexHandle v, const OpenMesh::Vec4f& c) override {
-    OpenMesh::IO::ImporterT<Mesh>::set_color(v, OpenMesh::Vec4f(unit(c[0]), unit(c[1]), unit(c[2]), unit(c[3])));
-  }
+  void set_color(OpenMesh::VertexHandle v, const OpenMesh::Vec3f& c) override { set_unit_colour(v, c[0], c[1], c[2]); }
+  void set_color(OpenMesh::VertexHandle v, const OpenMesh::Vec4f& c) override { set_unit_colour(v, c[0], c[1], c[2]); }
   std::size_t faces() const { return faces_; }
 
  private:
+  void set_unit_colour(OpenMesh::VertexHandle v, float r, float g, float b) {
+    auto byte = [](float x) {
+      return static_cast<unsigned char>((x > 0 ? (x < 1 ? x : 1) : 0) * 255.0f + 0.5f);
+    };
+    if (mesh_.has_vertex_colors()) mesh_.set_color(v, Mesh::Color(byte(r), byte(g), byte(b)));
+  }
+  Mesh& mesh_;
   MeshFaces* keep_;
   std::size_t faces_ = 0;
 };
