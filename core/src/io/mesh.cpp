@@ -10,7 +10,9 @@
 
 // OpenMesh's VectorT leaves its elements uninitialised by design, which GCC reports where its
 // property arrays are instantiated here; the vertices read are all set, so this is noise.
+#if !defined(__clang__)  // clang has no such warning
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 // MeshIO.hh registers OpenMesh's reader modules in this translation unit.
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
