@@ -3,6 +3,8 @@
 #include "adaseg/metrics.hpp"
 #include "adaseg/segment.hpp"
 
+#include "test_files.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -33,20 +35,7 @@ struct CliRun {
   std::string err;
 };
 
-std::string dir() {
-  const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path d = fs::path(ADASEG_TEST_TMP) / "cli" / info->name();
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d.string();
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string dir() { return adaseg_test::fresh_test_dir("cli"); }
 
 // Runs the command line with stderr (and stdout) captured in a file.
 CliRun run(const std::vector<std::string>& args, const std::string& folder) {
@@ -55,7 +44,7 @@ CliRun run(const std::vector<std::string>& args, const std::string& folder) {
   for (const auto& a : args) command += " '" + a + "'";
   command += " > '" + log + "' 2>&1";
   const int status = std::system(command.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(log)};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, adaseg_test::read_bytes(log)};
 }
 
 std::vector<std::string> files_in(const std::string& folder) {
@@ -97,10 +86,10 @@ TEST(Cli, SegmentWritesLabelsColoursStatsAndDecisionGraph) {
   const PointCloud input = read_point_cloud(in);
   const Result expected = segment(input.positions);
   EXPECT_EQ(labels_of(d + "/out.ply"), expected.labels);
-  const std::string stats = read_text(d + "/stats.json");
+  const std::string stats = adaseg_test::read_bytes(d + "/stats.json");
   EXPECT_THAT(stats, HasSubstr("\"segments\": " + std::to_string(expected.segment_count)));
   EXPECT_THAT(stats, HasSubstr("\"radius\""));
-  EXPECT_THAT(read_text(d + "/graph.svg"), HasSubstr("<svg"));
+  EXPECT_THAT(adaseg_test::read_bytes(d + "/graph.svg"), HasSubstr("<svg"));
   std::ifstream csv(d + "/graph.csv");
   std::size_t lines = 0;
   for (std::string line; std::getline(csv, line);) ++lines;
@@ -218,19 +207,19 @@ TEST(Cli, UsageErrorsExitWithTwo) {
 TEST(Cli, NeverOverwritesWithoutForceNorTheInput) {
   const std::string d = dir();
   const std::string in = make_scene(d, 2000);
-  const std::string before = read_text(in);
+  const std::string before = adaseg_test::read_bytes(in);
   std::ofstream(d + "/existing.ply") << "keep me";
   CliRun r = run({"segment", in, "-o", d + "/existing.ply"}, d);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.err, HasSubstr("--force"));
-  EXPECT_EQ(read_text(d + "/existing.ply"), "keep me");
+  EXPECT_EQ(adaseg_test::read_bytes(d + "/existing.ply"), "keep me");
   r = run({"segment", in, "-o", in, "--force"}, d);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.err, HasSubstr("is the input file"));
-  EXPECT_EQ(read_text(in), before);
+  EXPECT_EQ(adaseg_test::read_bytes(in), before);
   r = run({"segment", in, "-o", d + "/existing.ply", "--force", "-q"}, d);
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(read_text(d + "/existing.ply"), "keep me");
+  EXPECT_NE(adaseg_test::read_bytes(d + "/existing.ply"), "keep me");
   r = run({"segment", in, "-o", d + "/no/such/folder/out.ply"}, d);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.err, HasSubstr("does not exist"));
@@ -257,8 +246,8 @@ TEST(Cli, InterruptStopsPromptlyAndWritesNothing) {
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
   ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130) << read_text(d + "/stderr.txt");
+  EXPECT_EQ(WEXITSTATUS(status), 130) << adaseg_test::read_bytes(d + "/stderr.txt");
   EXPECT_LT(seconds, 5.0) << "did not stop promptly";
-  EXPECT_THAT(read_text(d + "/stderr.txt"), HasSubstr("interrupted"));
+  EXPECT_THAT(adaseg_test::read_bytes(d + "/stderr.txt"), HasSubstr("interrupted"));
   EXPECT_EQ(files_in(d), before);
 }

@@ -2,6 +2,8 @@
 #include "adaseg/colours.hpp"
 #include "adaseg/io/decision_graph.hpp"
 
+#include "test_files.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -22,20 +24,8 @@ using testing::StartsWith;
 
 namespace {
 
-std::string test_dir() {
-  const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(ADASEG_TEST_TMP) / "decision_graph" / info->name();
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
-}
-
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string test_dir() { return adaseg_test::fresh_test_dir("decision_graph"); }
+using adaseg_test::read_bytes;
 
 std::size_t count(const std::string& text, const std::string& what) {
   std::size_t n = 0;

@@ -2,6 +2,8 @@
 #include "adaseg/io/atomic_file.hpp"
 #include "adaseg/io/read_point_cloud.hpp"
 
+#include "test_files.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -30,15 +32,7 @@ using testing::StartsWith;
 
 namespace {
 
-// A fresh folder per test under ADASEG_TEST_TMP.
-std::string test_dir() {
-  const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(ADASEG_TEST_TMP) / "io" / (std::string(info->test_suite_name()) +
-                                                            "." + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
-}
+std::string test_dir() { return adaseg_test::fresh_test_dir("io"); }
 
 std::string write_file(const std::string& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -47,12 +41,7 @@ std::string write_file(const std::string& path, const std::string& bytes) {
   return path;
 }
 
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using adaseg_test::read_bytes;
 
 // Appends a value's bytes in little (or big) endian order.
 template <typename T>

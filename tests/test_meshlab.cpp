@@ -7,6 +7,8 @@
 #include "adaseg/colours.hpp"
 #include "adaseg/io/read_point_cloud.hpp"
 
+#include "test_files.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -58,10 +60,7 @@ struct Process {
 
 Process run(const std::string& command, const fs::path& log) {
   const int status = std::system((command + " >" + quoted(log) + " 2>&1").c_str());
-  std::ifstream in(log);
-  std::stringstream s;
-  s << in.rdbuf();
-  return {status, s.str()};
+  return {status, adaseg_test::read_bytes(log)};
 }
 
 // The prefix is made once for the whole suite.
