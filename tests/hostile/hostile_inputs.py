@@ -544,23 +544,9 @@ def _run_python_cli(case: Case, work: Path, input_path: bytes, python: str) -> D
 
 # ----------------------------------------------------------------------------- MeshLab
 
-ENUMS = [("normals", 0, ["pca", "robust", "ceres"]), ("relocation", 1, ["off", "on"]),
-         ("curvature_gain", 0, ["one", "printed"]), ("connectivity", 0, ["mutual", "own"]),
-         ("reference", 0, ["current", "segment"]), ("small_segments", 0, ["merge", "unassign", "keep"])]
-
-
-def meshlab_script() -> str:
-    """Every parameter of the filter at its default, in declaration order (meshlabserver
-    asserts otherwise), as tests/test_meshlab.cpp writes it."""
-    lines = ['<!DOCTYPE FilterScript>', '<FilterScript>', ' <filter name="Self-Adaptive Segmentation">',
-             '  <Param type="RichDynamicFloat" name="sigma" value="0.005" min="0" max="1"/>']
-    for name, value, values in ENUMS:
-        extra = " ".join(f'enum_val{i}="{v}"' for i, v in enumerate(values))
-        lines.append(f'  <Param type="RichEnum" name="{name}" value="{value}" '
-                     f'enum_cardinality="{len(values)}" {extra}/>')
-    lines += ['  <Param type="RichFloat" name="min_segment_neighbourhoods" value="2"/>', ' </filter>',
-              '</FilterScript>', '']
-    return "\n".join(lines)
+# Every parameter of the filter at its default, in declaration order (meshlabserver asserts
+# otherwise): the example script shipped with the plugin.
+DEFAULT_SCRIPT = ROOT / "plugin_meshlab" / "self_adaptive_segmentation.mlx"
 
 
 def run_meshlab(cases: Sequence[Case], work: Path, inputs: Dict[str, bytes], plugin: str,
@@ -573,7 +559,7 @@ def run_meshlab(cases: Sequence[Case], work: Path, inputs: Dict[str, bytes], plu
     folder.mkdir(parents=True)
     prefix = folder / "prefix"
     subprocess.run([str(ROOT / "tests" / "meshlab" / "make-prefix"), str(prefix), plugin], check=True)
-    (folder / "script.mlx").write_text(meshlab_script())
+    shutil.copyfile(DEFAULT_SCRIPT, folder / "script.mlx")
     jobs = []
     for case in cases:
         if "meshlab" not in case.entry_points:
